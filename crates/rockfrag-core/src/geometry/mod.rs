@@ -1,0 +1,1 @@
+//! Convex polyhedra and everything built from them.

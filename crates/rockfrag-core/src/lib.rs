@@ -1,0 +1,16 @@
+//! rockfrag-core: discrete-element engine for rigid, breakable convex polyhedra.
+//!
+//! Layers (see `docs/architecture.md`): `geometry` (convex polyhedra, clipping, hull,
+//! Laguerre tessellation, rock shapes) -> `contact` (broad/narrow phase, contact laws) ->
+//! `dynamics` (bodies, integration, walls) -> `breakage` (energy, damage, progeny,
+//! fragmentation) -> `scenario` (bed deposition, drop tests) with `observe` (what a run
+//! records). No Python and no file formats beyond what callers are given.
+
+/// Math types used throughout: the glam types re-exported by parry3d-f64.
+pub mod math {
+    pub use parry3d_f64::math::*;
+}
+
+pub mod geometry;
+pub mod material;
+pub mod rng;

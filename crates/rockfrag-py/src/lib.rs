@@ -1,0 +1,17 @@
+//! Python bindings (`rockfrag._core`): thin conversions between numpy and the core crate.
+//! One file per core layer, each with a `register` function.
+use pyo3::prelude::*;
+
+mod breakage;
+mod geometry;
+mod simulation;
+
+/// The compiled core of rockfrag.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    geometry::register(m)?;
+    simulation::register(m)?;
+    breakage::register(m)?;
+    Ok(())
+}

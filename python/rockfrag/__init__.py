@@ -1,0 +1,8 @@
+"""rockfrag: DEM simulation of rock blocks breaking on impact with a rock bed.
+
+Sub-packages: ``rockfrag.geometry`` (convex polyhedra, rock shapes, tessellation),
+``rockfrag.model`` (the engineering probability model), and more as they land.
+"""
+from rockfrag._core import __version__
+
+__all__ = ["__version__"]
