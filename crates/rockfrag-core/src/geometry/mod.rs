@@ -1,1 +1,10 @@
-//! Convex polyhedra and everything built from them.
+//! Convex polyhedra and everything built from them: hull, mass properties, clipping,
+//! Laguerre tessellation and the spherical-harmonic rock generator.
+mod error;
+mod hull;
+mod mass;
+mod polyhedron;
+
+pub use error::GeometryError;
+pub use polyhedron::ConvexPolyhedron;
+

@@ -1,0 +1,140 @@
+//! `ConvexPolyhedron`: vertices, polygon faces with their planes, edges and mass properties.
+use super::mass::{mass_properties, MassProperties};
+use crate::math::{Mat3, Rot3, SymmetricEigen3, Vec3};
+use std::f64::consts::PI;
+
+/// A closed convex polyhedron.
+///
+/// Faces are polygon loops of vertex indices, counter-clockwise seen from outside, one per
+/// supporting plane (coplanar triangles merged). Face `k` lies in the plane
+/// `face_normals()[k] · x = face_offsets()[k]` with an outward unit normal, so the solid is
+/// `{x : n_k · x ≤ offset_k for all k}`. Mass properties are computed once, at construction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConvexPolyhedron {
+    vertices: Vec<Vec3>,
+    faces: Vec<Vec<u32>>,
+    normals: Vec<Vec3>,
+    offsets: Vec<f64>,
+    edges: Vec<(u32, u32)>,
+    mass: MassProperties,
+}
+
+impl ConvexPolyhedron {
+    /// Assemble from parts that already form a closed, outward-oriented convex mesh.
+    /// Every vertex must be used by a face.
+    pub(crate) fn from_parts(vertices: Vec<Vec3>, faces: Vec<Vec<u32>>, normals: Vec<Vec3>, offsets: Vec<f64>) -> Self {
+        // In a closed, consistently oriented mesh every edge is walked once in each direction:
+        // keeping the a < b direction lists each edge exactly once.
+        let edges = faces
+            .iter()
+            .flat_map(|f| (0..f.len()).map(move |k| (f[k], f[(k + 1) % f.len()])))
+            .filter(|&(a, b)| a < b)
+            .collect();
+        let mass = mass_properties(&vertices, &faces);
+        ConvexPolyhedron { vertices, faces, normals, offsets, edges, mass }
+    }
+
+    /// The vertices.
+    pub fn vertices(&self) -> &[Vec3] {
+        &self.vertices
+    }
+
+    /// The faces: vertex index loops, counter-clockwise seen from outside.
+    pub fn faces(&self) -> &[Vec<u32>] {
+        &self.faces
+    }
+
+    /// Outward unit normal of each face.
+    pub fn face_normals(&self) -> &[Vec3] {
+        &self.normals
+    }
+
+    /// Plane offset of each face: face k lies in `face_normals()[k] · x = face_offsets()[k]`.
+    pub fn face_offsets(&self) -> &[f64] {
+        &self.offsets
+    }
+
+    /// The unique edges as vertex index pairs (a < b).
+    pub fn edges(&self) -> &[(u32, u32)] {
+        &self.edges
+    }
+
+    /// Volume V.
+    pub fn volume(&self) -> f64 {
+        self.mass.volume
+    }
+
+    /// Centroid (centre of mass at uniform density).
+    pub fn centroid(&self) -> Vec3 {
+        self.mass.centroid
+    }
+
+    /// Inertia tensor about the centroid at unit density (m⁵): I = ∫ (|r|² 1 − r rᵀ) dV.
+    pub fn inertia_unit(&self) -> Mat3 {
+        self.mass.inertia_unit
+    }
+
+    /// Inertia tensor about the centroid at the given density (kg·m²).
+    pub fn inertia(&self, density: f64) -> Mat3 {
+        self.mass.inertia_unit * density
+    }
+
+    /// Principal moments (ascending) and axes (columns, right-handed) of the unit-density inertia.
+    pub fn principal_inertia(&self) -> (Vec3, Mat3) {
+        let eig = SymmetricEigen3::new(self.mass.inertia_unit);
+        let mut axes = eig.eigenvectors;
+        if axes.determinant() < 0.0 {
+            axes.z_axis = -axes.z_axis;
+        }
+        (eig.eigenvalues, axes)
+    }
+
+    /// Surface area A.
+    pub fn surface_area(&self) -> f64 {
+        self.mass.surface_area
+    }
+
+    /// Size: the volume-equivalent sphere diameter d = (6V/π)^(1/3).
+    pub fn size(&self) -> f64 {
+        (6.0 * self.mass.volume / PI).cbrt()
+    }
+
+    /// Largest distance of a vertex from the centroid.
+    pub fn bounding_radius(&self) -> f64 {
+        self.bounding_radius_about(self.mass.centroid)
+    }
+
+    /// Largest distance of a vertex from `point`.
+    pub(crate) fn bounding_radius_about(&self, point: Vec3) -> f64 {
+        self.vertices.iter().map(|v| v.distance_squared(point)).fold(0.0, f64::max).sqrt()
+    }
+
+    /// Wadell sphericity ψ = π^(1/3) (6V)^(2/3) / A: 1 for a sphere, ≈ 0.806 for a cube.
+    pub fn sphericity(&self) -> f64 {
+        PI.cbrt() * (6.0 * self.mass.volume).powf(2.0 / 3.0) / self.mass.surface_area
+    }
+
+    /// The polyhedron moved rigidly: x' = R x + t.
+    pub fn transformed(&self, rotation: Rot3, translation: Vec3) -> ConvexPolyhedron {
+        let vertices = self.vertices.iter().map(|&v| rotation * v + translation).collect();
+        let normals: Vec<Vec3> = self.normals.iter().map(|&n| rotation * n).collect();
+        let offsets = normals.iter().zip(&self.offsets).map(|(n, d)| d + n.dot(translation)).collect();
+        ConvexPolyhedron::from_parts(vertices, self.faces.clone(), normals, offsets)
+    }
+
+    /// The polyhedron translated: x' = x + t.
+    pub fn translated(&self, translation: Vec3) -> ConvexPolyhedron {
+        self.transformed(Rot3::IDENTITY, translation)
+    }
+
+    /// The polyhedron scaled about the origin: x' = s x, for a finite factor s > 0.
+    ///
+    /// # Panics
+    /// If `factor` is not finite and positive (a programming error, not a user input).
+    pub fn scaled(&self, factor: f64) -> ConvexPolyhedron {
+        assert!(factor.is_finite() && factor > 0.0, "scale factor must be finite and > 0, got {factor}");
+        let vertices = self.vertices.iter().map(|&v| v * factor).collect();
+        let offsets = self.offsets.iter().map(|d| d * factor).collect();
+        ConvexPolyhedron::from_parts(vertices, self.faces.clone(), self.normals.clone(), offsets)
+    }
+}
