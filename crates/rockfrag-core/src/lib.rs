@@ -11,6 +11,7 @@ pub mod math {
     pub use parry3d_f64::math::*;
 }
 
+pub mod breakage;
 pub mod geometry;
 pub mod material;
 pub mod rng;

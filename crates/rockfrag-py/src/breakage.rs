@@ -1,7 +1,195 @@
-//! Python bindings of the core's `breakage` layer.
+//! Python bindings of the core's `breakage` layer: `BreakageParams` and the formulas
+//! (wrapped with docs and broadcasting in `rockfrag.breakage`).
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use rockfrag_core::breakage::{self, ProgenyCurve};
+use rockfrag_core::material::{BreakageParams, TnCoefficient};
+
+/// Breakage constants of a material (spec §4, §8).
+///
+/// BreakageParams(selection=0.002, reference_size=0.005, min_energy_ref=100.0, max_t10=0.67,
+/// tn=None): S (kg/J), d_ref (m), E_min,ref (J/kg), A (fraction), and the t_n table as a list of
+/// (n, α_n, β_n) (default: the ore's). ``BreakageParams.ore()`` is the preset of the spec.
+#[pyclass(name = "BreakageParams", module = "rockfrag._core", frozen, eq)]
+#[derive(Clone, PartialEq)]
+pub struct PyBreakageParams {
+    pub inner: BreakageParams,
+}
+
+#[pymethods]
+impl PyBreakageParams {
+    #[new]
+    #[pyo3(signature = (selection = None, reference_size = None, min_energy_ref = None, max_t10 = None, tn = None))]
+    fn new(
+        selection: Option<f64>,
+        reference_size: Option<f64>,
+        min_energy_ref: Option<f64>,
+        max_t10: Option<f64>,
+        tn: Option<Vec<(f64, f64, f64)>>,
+    ) -> PyResult<Self> {
+        let ore = BreakageParams::ore();
+        let inner = BreakageParams {
+            selection: selection.unwrap_or(ore.selection),
+            reference_size: reference_size.unwrap_or(ore.reference_size),
+            min_energy_ref: min_energy_ref.unwrap_or(ore.min_energy_ref),
+            max_t10: max_t10.unwrap_or(ore.max_t10),
+            tn: match tn {
+                Some(rows) => rows.into_iter().map(|(n, alpha, beta)| TnCoefficient { n, alpha, beta }).collect(),
+                None => ore.tn,
+            },
+        };
+        let checks = [
+            ("selection", inner.selection, inner.selection > 0.0, "> 0"),
+            ("reference_size", inner.reference_size, inner.reference_size > 0.0, "> 0"),
+            ("min_energy_ref", inner.min_energy_ref, inner.min_energy_ref >= 0.0, ">= 0"),
+            ("max_t10", inner.max_t10, inner.max_t10 > 0.0 && inner.max_t10 <= 1.0, "in (0, 1]"),
+        ];
+        for (name, value, ok, allowed) in checks {
+            if !(ok && value.is_finite()) {
+                return Err(PyValueError::new_err(format!("breakage.{name} = {value} is not allowed: must be {allowed}")));
+            }
+        }
+        for c in &inner.tn {
+            if !(c.n > 1.0 && c.alpha > 0.0 && c.beta > 0.0) {
+                return Err(PyValueError::new_err(format!(
+                    "breakage.tn row ({}, {}, {}) is not allowed: need n > 1, alpha > 0, beta > 0",
+                    c.n, c.alpha, c.beta
+                )));
+            }
+        }
+        Ok(PyBreakageParams { inner })
+    }
+
+    /// Low-grade porphyry copper ore (spec §8).
+    #[staticmethod]
+    fn ore() -> Self {
+        PyBreakageParams { inner: BreakageParams::ore() }
+    }
+
+    /// Selection function coefficient S (kg/J).
+    #[getter]
+    fn selection(&self) -> f64 {
+        self.inner.selection
+    }
+    /// Reference size d_ref (m).
+    #[getter]
+    fn reference_size(&self) -> f64 {
+        self.inner.reference_size
+    }
+    /// Minimum specific energy at d_ref, E_min,ref (J/kg).
+    #[getter]
+    fn min_energy_ref(&self) -> f64 {
+        self.inner.min_energy_ref
+    }
+    /// Maximum t10, A (fraction).
+    #[getter]
+    fn max_t10(&self) -> f64 {
+        self.inner.max_t10
+    }
+    /// The t_n table as a list of (n, α_n, β_n).
+    #[getter]
+    fn tn(&self) -> Vec<(f64, f64, f64)> {
+        self.inner.tn.iter().map(|c| (c.n, c.alpha, c.beta)).collect()
+    }
+
+    fn __repr__(&self) -> String {
+        let p = &self.inner;
+        format!(
+            "BreakageParams(selection={}, reference_size={}, min_energy_ref={}, max_t10={}, tn={:?})",
+            p.selection,
+            p.reference_size,
+            p.min_energy_ref,
+            p.max_t10,
+            self.tn()
+        )
+    }
+}
+
+/// Apply `f` elementwise to two equal-length arrays.
+fn map2<'py>(
+    py: Python<'py>,
+    a: PyReadonlyArray1<'py, f64>,
+    b: PyReadonlyArray1<'py, f64>,
+    f: impl Fn(f64, f64) -> Result<f64, String>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let (a, b) = (a.as_slice()?, b.as_slice()?);
+    if a.len() != b.len() {
+        return Err(PyValueError::new_err(format!("arrays of lengths {} and {} do not match", a.len(), b.len())));
+    }
+    let out: Result<Vec<f64>, String> = a.iter().zip(b).map(|(&x, &y)| f(x, y)).collect();
+    Ok(PyArray1::from_vec(py, out.map_err(PyValueError::new_err)?))
+}
+
+/// E_min(d) = E_min,ref·d_ref/d for every size (J/kg).
+#[pyfunction]
+fn breakage_minimum_energy<'py>(py: Python<'py>, size: PyReadonlyArray1<'py, f64>, params: &PyBreakageParams) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let p = &params.inner;
+    Ok(PyArray1::from_vec(py, size.as_slice()?.iter().map(|&d| breakage::minimum_energy(d, p)).collect()))
+}
+
+/// P = 1 − exp(−S·E_cum·d/d_ref), elementwise.
+#[pyfunction]
+fn breakage_probability<'py>(
+    py: Python<'py>,
+    e_cum: PyReadonlyArray1<'py, f64>,
+    size: PyReadonlyArray1<'py, f64>,
+    params: &PyBreakageParams,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    map2(py, e_cum, size, |e, d| Ok(breakage::breakage_probability(e, d, &params.inner)))
+}
+
+/// t10 = A·P(E_cum), elementwise.
+#[pyfunction]
+fn breakage_t10<'py>(
+    py: Python<'py>,
+    e_cum: PyReadonlyArray1<'py, f64>,
+    size: PyReadonlyArray1<'py, f64>,
+    params: &PyBreakageParams,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    map2(py, e_cum, size, |e, d| Ok(breakage::t10(e, d, &params.inner)))
+}
+
+/// t_n = I_{t10}(α_n, β_n), elementwise over (t10, n).
+#[pyfunction]
+fn breakage_tn<'py>(
+    py: Python<'py>,
+    t10: PyReadonlyArray1<'py, f64>,
+    n: PyReadonlyArray1<'py, f64>,
+    params: &PyBreakageParams,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    map2(py, t10, n, |t, n| breakage::tn(t, n, &params.inner))
+}
+
+/// The progeny curve's nodes (sizes ascending, passing), and its values at `sizes` if given.
+#[pyfunction]
+#[pyo3(signature = (t10, parent_size, params, sizes = None))]
+fn breakage_progeny<'py>(
+    py: Python<'py>,
+    t10: f64,
+    parent_size: f64,
+    params: &PyBreakageParams,
+    sizes: Option<PyReadonlyArray1<'py, f64>>,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    let curve = ProgenyCurve::new(t10, parent_size, &params.inner).map_err(PyValueError::new_err)?;
+    let (x, y) = match sizes {
+        Some(s) => {
+            let s = s.as_slice()?.to_vec();
+            let y = s.iter().map(|&d| curve.passing(d)).collect();
+            (s, y)
+        }
+        None => curve.nodes(),
+    };
+    Ok((PyArray1::from_vec(py, x), PyArray1::from_vec(py, y)))
+}
 
 /// Add this layer's classes and functions to `rockfrag._core`.
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyBreakageParams>()?;
+    m.add_function(wrap_pyfunction!(breakage_minimum_energy, m)?)?;
+    m.add_function(wrap_pyfunction!(breakage_probability, m)?)?;
+    m.add_function(wrap_pyfunction!(breakage_t10, m)?)?;
+    m.add_function(wrap_pyfunction!(breakage_tn, m)?)?;
+    m.add_function(wrap_pyfunction!(breakage_progeny, m)?)?;
     Ok(())
 }

@@ -1,0 +1,19 @@
+//! Breakage model of the study (spec §4): Ab-T10 / Vogel–Peukert / Shi–Kojovic instantaneous
+//! breakage.
+//!
+//! - [`formulas`]: minimum energy, breakage probability, t10, t_n (pure functions of the
+//!   material's [`BreakageParams`](crate::material::BreakageParams)).
+//! - [`progeny`]: the cumulative passing curve of the progeny (monotone cubic in log size).
+//! - [`pchip`]: the monotone piecewise-cubic interpolant it uses.
+//! - [`targets`]: fragment target sizes drawn from the progeny curve.
+//! - [`damage`]: the per-body damage state machine (E_cum with the loading-peak rule, strength U).
+pub mod damage;
+pub mod formulas;
+pub mod pchip;
+pub mod progeny;
+pub mod targets;
+
+pub use damage::Damage;
+pub use formulas::{breakage_probability, minimum_energy, t10, tn};
+pub use progeny::ProgenyCurve;
+pub use targets::target_sizes;
