@@ -4,5 +4,6 @@ Sub-packages: ``rockfrag.geometry`` (convex polyhedra, rock shapes, tessellation
 ``rockfrag.model`` (the engineering probability model), and more as they land.
 """
 from rockfrag._core import __version__
+from rockfrag.material import Material
 
-__all__ = ["__version__"]
+__all__ = ["__version__", "Material"]

@@ -4,12 +4,14 @@ use pyo3::prelude::*;
 
 mod breakage;
 mod geometry;
+mod material;
 mod simulation;
 
 /// The compiled core of rockfrag.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    material::register(m)?;
     geometry::register(m)?;
     simulation::register(m)?;
     breakage::register(m)?;
