@@ -3,9 +3,11 @@
 mod clip;
 mod error;
 mod hull;
+mod laguerre;
 mod mass;
 mod polyhedron;
 
 pub use error::GeometryError;
+pub use laguerre::laguerre_cells;
 pub use polyhedron::ConvexPolyhedron;
 
