@@ -4,6 +4,7 @@ Sub-packages: ``rockfrag.geometry`` (convex polyhedra, rock shapes, tessellation
 ``rockfrag.model`` (the engineering probability model), and more as they land.
 """
 from rockfrag._core import __version__
+from rockfrag.config import load_scenario
 from rockfrag.material import Material
 
-__all__ = ["__version__", "Material"]
+__all__ = ["__version__", "Material", "load_scenario"]

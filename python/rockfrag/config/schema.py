@@ -1,0 +1,213 @@
+"""The one scenario schema: every key of a scenario file, its type, default, unit and range.
+
+A scenario file (TOML) has the sections below; a key is named after the quantity it holds
+(``[block] size``, ``[bed] particle_size``, ``[drop] height``) and its value is in SI units.
+``None`` as a default means "derived", and the ``doc`` of the key says from what. The
+validation (:mod:`rockfrag.config.validate`), the sweep expansion
+(:mod:`rockfrag.config.grid`) and the documentation table (``docs/scenarios.md``, checked by a
+test against :func:`rockfrag.config.docs.markdown_table`) all read this table and nothing else.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Range:
+    """An interval of allowed numbers; ``None`` bounds are open-ended."""
+
+    low: float | None = None
+    high: float | None = None
+    low_open: bool = False
+    high_open: bool = False
+
+    def contains(self, x: float) -> bool:
+        """Whether ``x`` (finite) lies in the interval."""
+        if not math.isfinite(x):
+            return False
+        if self.low is not None and (x < self.low or (self.low_open and x == self.low)):
+            return False
+        if self.high is not None and (x > self.high or (self.high_open and x == self.high)):
+            return False
+        return True
+
+    def text(self) -> str:
+        """The interval as a reader sees it, e.g. ``> 0`` or ``in (0, 1]``."""
+        lo = None if self.low is None else _number(self.low)
+        hi = None if self.high is None else _number(self.high)
+        if lo is not None and hi is not None:
+            return f"in {'(' if self.low_open else '['}{lo}, {hi}{')' if self.high_open else ']'}"
+        if lo is not None:
+            return f"{'>' if self.low_open else '>='} {lo}"
+        if hi is not None:
+            return f"{'<' if self.high_open else '<='} {hi}"
+        return "any finite number"
+
+
+def _number(x: float) -> str:
+    return str(x) if isinstance(x, int) else f"{x:g}"
+
+
+POSITIVE = Range(0.0, None, low_open=True)
+NON_NEGATIVE = Range(0.0, None)
+UNIT_OPEN_CLOSED = Range(0.0, 1.0, low_open=True)
+
+
+@dataclass(frozen=True)
+class Key:
+    """One scenario key: ``section.name``, its type, default, unit, meaning and allowed values.
+
+    ``kind`` is one of ``float``, ``int``, ``bool``, ``str``. ``range`` bounds numbers,
+    ``choices`` lists the allowed strings. ``nullable`` keys may be omitted to get the derived
+    default described in ``doc`` (TOML has no null: leaving the key out is the only way).
+    """
+
+    section: str
+    name: str
+    kind: type
+    default: object
+    unit: str
+    doc: str
+    range: Range | None = None
+    choices: tuple[str, ...] | None = None
+    nullable: bool = False
+    sweepable: bool = True
+
+    @property
+    def dotted(self) -> str:
+        """``section.name``, the key's name in messages, sweeps and ``runs.parquet``."""
+        return f"{self.section}.{self.name}"
+
+    def allowed(self) -> str:
+        """What values are allowed, for error messages and the docs."""
+        kind = {float: "a number", int: "an integer", bool: "true or false", str: "a string"}[self.kind]
+        if self.choices is not None:
+            return "one of " + ", ".join(f'"{c}"' for c in self.choices)
+        if self.range is not None:
+            return f"{kind} {self.range.text()}"
+        return kind
+
+
+def _shape_keys(section: str, what: str) -> list[Key]:
+    """The rock-shape parameters of spec §2 for the ``what`` rocks of ``section``."""
+    return [
+        Key(section, "fractal_dimension", float, 2.3, "-",
+            f"fractal dimension D_f of the {what} surfaces (spectral decay |c_n| ∝ n^-(4 - D_f))",
+            Range(2.0, 3.0, high_open=True)),
+        Key(section, "elongation", float, 0.8, "-", f"intermediate/long axis ratio b/a of the {what}",
+            UNIT_OPEN_CLOSED),
+        Key(section, "flatness", float, 0.8, "-", f"short/intermediate axis ratio c/b of the {what}",
+            UNIT_OPEN_CLOSED),
+        Key(section, "max_degree", int, 15, "-", f"highest spherical-harmonic degree N of the {what}",
+            Range(1, 40)),
+    ]
+
+
+#: Sections in file order, with what each holds (the docs' headings).
+SECTIONS: dict[str, str] = {
+    "run": "the run itself",
+    "material": "the rock material (bed and block); walls are steel",
+    "bed": "the container and the bed of rocks of size d",
+    "block": "the falling block of size D",
+    "drop": "the drop",
+    "breakage": "the breakage model (spec §4)",
+    "solver": "time step, stiffness, end conditions",
+    "output": "what a run records besides result.json, fragments.parquet and timeseries.parquet",
+    "sweep": "only in sweep files: the sweep seed and the repeats per grid point",
+}
+
+#: Every key of a scenario or sweep file, in documentation order.
+KEYS: tuple[Key, ...] = (
+    Key("run", "seed", int, 0, "-", "run seed: every random stream of the run derives from it "
+        "(overridden by `--seed`; in a sweep derived from the sweep seed, see docs/scenarios.md)",
+        Range(0, 2**64 - 1), sweepable=False),
+    Key("material", "preset", str, "ore", "-", "named material whose constants are the defaults below",
+        choices=("ore", "steel")),
+    Key("material", "density", float, None, "kg/m³", "density ρ (default: the preset's, ore 2930)",
+        POSITIVE, nullable=True),
+    Key("material", "young_modulus", float, None, "Pa", "Young's modulus E (default: the preset's, ore 52e9)",
+        POSITIVE, nullable=True),
+    Key("material", "poisson_ratio", float, None, "-", "Poisson's ratio ν (default: the preset's, ore 0.25)",
+        Range(-1.0, 0.5, low_open=True, high_open=True), nullable=True),
+    Key("material", "friction", float, None, "-", "Coulomb friction coefficient μ (default: the "
+        "preset's, ore 0.59)", NON_NEGATIVE, nullable=True),
+    Key("material", "restitution", float, None, "-", "normal coefficient of restitution ε (default: "
+        "the preset's, ore 0.38)", UNIT_OPEN_CLOSED, nullable=True),
+    Key("bed", "particle_size", float, 0.2, "m", "bed rock size d (volume-equivalent diameter)", POSITIVE),
+    Key("bed", "length", float, None, "m", "box length along x (default: max(10·bed.particle_size, "
+        "3·block.size))", POSITIVE, nullable=True),
+    Key("bed", "width", float, None, "m", "box width along y (default: as bed.length)", POSITIVE,
+        nullable=True),
+    Key("bed", "count", int, None, "-", "number of bed rocks N (default: from bed.layer_height)",
+        Range(1, 10**7), nullable=True),
+    Key("bed", "layer_height", float, None, "m", "bed thickness that sets N = ceil(0.6·L·W·H / (π d³/6)) "
+        "(packing fraction 0.6 assumed; default 3·bed.particle_size; not with bed.count)", POSITIVE,
+        nullable=True),
+    *_shape_keys("bed", "bed rocks"),
+    Key("bed", "seed", int, None, "-", "bed seed (default: derived from the run seed; in a sweep from "
+        "the sweep seed and the repeat, so all grid points of a repeat share a bed)",
+        Range(0, 2**64 - 1), nullable=True),
+    Key("bed", "cache_dir", str, None, "-", "folder of settled beds, reused by their inputs (default: "
+        "$ROCKFRAG_CACHE or ~/.cache/rockfrag/beds; in a sweep SWEEP_DIR/beds)", nullable=True,
+        sweepable=False),
+    Key("block", "size", float, 1.0, "m", "block size D (volume-equivalent diameter)", POSITIVE),
+    *_shape_keys("block", "block"),
+    Key("drop", "height", float, 10.0, "m", "drop height h (air gap): impact velocity sqrt(2 g h)",
+        NON_NEGATIVE),
+    Key("drop", "clearance", float, 0.01, "-", "gap between the block's lowest and the bed's highest "
+        "point at t = 0, as a fraction of block.size", Range(0.0, 1.0, low_open=True)),
+    Key("drop", "gravity", float, 9.81, "m/s²", "gravitational acceleration g", POSITIVE),
+    Key("breakage", "enabled", bool, True, "-", "whether the block (and its fragments) can break"),
+    Key("breakage", "selection_function", float, None, "kg/J", "S (default: the ore's, 0.002)",
+        POSITIVE, nullable=True),
+    Key("breakage", "reference_size", float, None, "m", "d_ref (default: the ore's, 0.005)", POSITIVE,
+        nullable=True),
+    Key("breakage", "min_energy_ref", float, None, "J/kg", "E_min,ref at d_ref (default: the ore's, 100)",
+        NON_NEGATIVE, nullable=True),
+    Key("breakage", "max_t10", float, None, "-", "A, the largest t10 (default: the ore's, 0.67)",
+        UNIT_OPEN_CLOSED, nullable=True),
+    Key("breakage", "energy_partition", str, "compliance", "-", "how a contact's loading work is "
+        "shared: in proportion to compliance, or in full to each body", choices=("compliance", "full")),
+    Key("breakage", "min_fragment_fraction", float, 0.05, "-", "smallest simulated fragment, as a "
+        "fraction of the parent size", Range(0.0, 1.0, low_open=True, high_open=True)),
+    Key("breakage", "fines", str, "absorb", "-", "material below the smallest fragment: absorbed "
+        "into the nearest fragments or booked as fines", choices=("absorb", "book")),
+    Key("breakage", "probe", bool, False, "-", "probe mode: record E_cum and P but never break"),
+    Key("breakage", "bed_breakable", bool, False, "-", "whether bed rocks can break too"),
+    Key("breakage", "after_break", float, 0.02, "s", "simulated time kept after the first breakage "
+        "(fragments may break again)", NON_NEGATIVE),
+    Key("solver", "dt", float, None, "s", "time step (default: automatic, "
+        "c·sqrt(m_min/K_max))", POSITIVE, nullable=True),
+    Key("solver", "time_step_safety", float, 0.2, "-", "c of the automatic time step",
+        Range(0.0, 1.0, low_open=True)),
+    Key("solver", "stiffness_scale", float, 1.0, "-", "contact stiffness softening f_s (K = f_s E L)",
+        UNIT_OPEN_CLOSED),
+    Key("solver", "max_time", float, 0.5, "s", "simulated time after which the run stops "
+        "(end_reason max_time)", POSITIVE),
+    Key("solver", "rest_speed", float, 0.05, "m/s", "the block and its large fragments are at rest "
+        "when all are slower than this", POSITIVE),
+    Key("solver", "tracked_fraction", float, 0.2, "-", "fragments at least this fraction of "
+        "block.size count for the end conditions", UNIT_OPEN_CLOSED),
+    Key("solver", "threads", int, 1, "-", "engine threads (0: all cores; sweeps use 1 per worker)",
+        Range(0, 1024), sweepable=False),
+    Key("output", "sample_interval", float, 2e-4, "s", "simulated time between timeseries rows "
+        "(and end-condition checks)", POSITIVE),
+    Key("output", "vtk_interval", float, 0.0, "s", "simulated time between VTK frames in vtk/ "
+        "(0: no VTK)", NON_NEGATIVE),
+    Key("output", "contacts_interval", float, 0.0, "s", "simulated time between contact (force "
+        "chain) snapshots contacts_<k>.parquet (0: none)", NON_NEGATIVE),
+    Key("sweep", "seed", int, 0, "-", "sweep seed: run seeds derive from it (sweep files only)",
+        Range(0, 2**64 - 1), sweepable=False),
+    Key("sweep", "repeats", int, 1, "-", "runs per grid point, each with its own seed (sweep files only)",
+        Range(1, 100000), sweepable=False),
+)
+
+#: ``section.name`` -> Key.
+BY_NAME: dict[str, Key] = {k.dotted: k for k in KEYS}
+
+
+def keys_of(section: str) -> list[Key]:
+    """The keys of one section, in schema order."""
+    return [k for k in KEYS if k.section == section]
+

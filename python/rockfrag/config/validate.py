@@ -1,0 +1,168 @@
+"""Checking a parsed scenario or sweep file against the schema: one message per problem.
+
+Every message names the key, the value and what is allowed, e.g.
+``block.size = -1.0: must be a number > 0 (m)``. Nothing is simulated before a file passes.
+"""
+from __future__ import annotations
+
+import difflib
+import math
+
+from rockfrag.config.schema import BY_NAME, KEYS, SECTIONS, Key, keys_of
+
+
+class ConfigError(ValueError):
+    """A scenario or sweep file with problems; ``problems`` holds one message per problem."""
+
+    def __init__(self, problems: list[str], source: str | None = None):
+        self.problems = list(problems)
+        self.source = source
+        prefix = f"{source}: " if source else ""
+        super().__init__("\n".join(prefix + p for p in self.problems))
+
+
+def show(value) -> str:
+    """A value as it would be written in TOML (strings quoted, booleans lower case)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return f'"{value}"'
+    if isinstance(value, list):
+        return "[" + ", ".join(show(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{...}"
+    return repr(value)
+
+
+def _suggest(word: str, candidates) -> str:
+    close = difflib.get_close_matches(word, list(candidates), n=1)
+    return f' (did you mean "{close[0]}"?)' if close else ""
+
+
+def check_value(key: Key, value, where: str | None = None) -> str | None:
+    """The problem with one value of ``key`` (``where`` names it, default the dotted key), or None."""
+    name = where or key.dotted
+    unit = f" ({key.unit})" if key.unit not in ("-", "") else ""
+    bad = f"{name} = {show(value)}: must be {key.allowed()}{unit}"
+    if key.kind is bool:
+        return None if isinstance(value, bool) else bad
+    if key.kind is str:
+        if not isinstance(value, str):
+            return bad
+        return None if key.choices is None or value in key.choices else bad
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return bad
+    if key.kind is int and not isinstance(value, int):
+        return bad
+    if key.range is not None and not key.range.contains(value):
+        return bad
+    if key.range is None and not math.isfinite(float(value)):
+        return bad
+    return None
+
+
+def check_tables(data: dict, *, sweep: bool) -> tuple[dict, list[str]]:
+    """Check a parsed TOML document key by key.
+
+    Returns ``(values, problems)``: ``values`` maps dotted keys to the value given (a list of
+    values for a swept key in a sweep file), ``problems`` one message per problem. Unknown
+    sections and keys, wrong types, values out of range, lists outside sweep files, empty or
+    repeated lists, and keys that only belong to the other kind of file are problems.
+    """
+    values: dict = {}
+    problems: list[str] = []
+    for section, table in data.items():
+        if section not in SECTIONS:
+            problems.append(f"[{section}]: unknown section{_suggest(section, SECTIONS)}; "
+                            f"allowed: {', '.join(SECTIONS)}")
+            continue
+        if not isinstance(table, dict):
+            problems.append(f"{section} = {show(table)}: must be a table [{section}] of keys")
+            continue
+        if section == "sweep" and not sweep:
+            problems.append(f"[sweep]: only allowed in a sweep file (`rockfrag sweep`), "
+                            "not in a scenario for `rockfrag run`")
+            continue
+        allowed = {k.name: k for k in keys_of(section)}
+        for name, value in table.items():
+            dotted = f"{section}.{name}"
+            key = allowed.get(name)
+            if key is None:
+                problems.append(f"{dotted} = {show(value)}: unknown key{_suggest(name, allowed)}; "
+                                f"[{section}] has {', '.join(allowed)}")
+                continue
+            if sweep and dotted == "run.seed":
+                problems.append(f"run.seed = {show(value)}: not allowed in a sweep file; set "
+                                "[sweep] seed, the run seeds derive from it")
+                continue
+            problems.extend(_check_entry(key, value, sweep))
+            values[dotted] = value
+    return values, problems
+
+
+def _check_entry(key: Key, value, sweep: bool) -> list[str]:
+    """Problems of one entry: a single value or, in a sweep file, a list of values."""
+    if not isinstance(value, list):
+        problem = check_value(key, value)
+        return [problem] if problem else []
+    if not sweep:
+        return [f"{key.dotted} = {show(value)}: must be a single value, {key.allowed()}; lists are "
+                "allowed only in sweep files (`rockfrag sweep`)"]
+    if not key.sweepable:
+        return [f"{key.dotted} = {show(value)}: cannot be swept; must be a single value, {key.allowed()}"]
+    if not value:
+        return [f"{key.dotted} = []: a swept key needs at least one value, each {key.allowed()}"]
+    problems = [p for i, v in enumerate(value) if (p := check_value(key, v, f"{key.dotted}[{i}]"))]
+    if not problems and len(set(map(show, value))) != len(value):
+        problems.append(f"{key.dotted} = {show(value)}: repeated values; each grid value once "
+                        "(use [sweep] repeats for repeats)")
+    return problems
+
+
+def resolve(values: dict) -> dict:
+    """Every key with its value (defaults filled, derived geometry computed).
+
+    ``values`` holds single values only. Material and breakage constants left out stay None:
+    they come from the material preset when the run is built (``rockfrag.run``).
+    """
+    out = {k.dotted: values.get(k.dotted, k.default) for k in KEYS if k.section != "sweep"}
+    d, block = out["bed.particle_size"], out["block.size"]
+    if out["bed.length"] is None:
+        out["bed.length"] = max(10.0 * d, 3.0 * block)
+    if out["bed.width"] is None:
+        out["bed.width"] = out["bed.length"]
+    if out["bed.count"] is None:
+        if out["bed.layer_height"] is None:
+            out["bed.layer_height"] = 3.0 * d
+        volume = 0.6 * out["bed.length"] * out["bed.width"] * out["bed.layer_height"]
+        out["bed.count"] = max(1, math.ceil(volume / (math.pi * d**3 / 6.0)))
+    return out
+
+
+def check_combination(values: dict, where: str = "") -> list[str]:
+    """Problems between keys of one scenario (``values`` single-valued and individually valid).
+
+    ``where`` is appended to messages (e.g. the grid point of a sweep).
+    """
+    problems = []
+    out = resolve(values)
+    if values.get("bed.count") is not None and values.get("bed.layer_height") is not None:
+        problems.append(f"bed.layer_height = {show(values['bed.layer_height'])}: not allowed together "
+                        f"with bed.count = {show(values['bed.count'])}; give one of them")
+    block, d = out["block.size"], out["bed.particle_size"]
+    for name in ("bed.length", "bed.width"):
+        need = max(block, 2.0 * d)
+        if out[name] < need:
+            problems.append(f"{name} = {show(out[name])}: must be >= {need:g} m, the box must hold "
+                            f"the block (block.size = {show(block)}) and two bed rocks "
+                            f"(bed.particle_size = {show(d)})")
+    if out["output.sample_interval"] > out["solver.max_time"]:
+        problems.append(f"output.sample_interval = {show(out['output.sample_interval'])}: must be <= "
+                        f"solver.max_time = {show(out['solver.max_time'])} s")
+    if out["solver.dt"] is not None and out["solver.dt"] > out["output.sample_interval"]:
+        problems.append(f"solver.dt = {show(out['solver.dt'])}: must be <= output.sample_interval = "
+                        f"{show(out['output.sample_interval'])} s")
+    return [p + where for p in problems]
+
+
+__all__ = ["ConfigError", "check_tables", "check_value", "check_combination", "resolve", "show", "BY_NAME"]
