@@ -28,7 +28,7 @@ CORPUS = [
     ("count and layer height", "[bed]\ncount = 100\nlayer_height = 0.5", "run", ["bed.layer_height", "bed.count"]),
     ("elongation zero", "[block]\nelongation = 0.0", "run", ["block.elongation", "0.0", "(0, 1]"]),
     ("flatness above one", "[bed]\nflatness = 1.2", "run", ["bed.flatness", "1.2"]),
-    ("fractal dimension 3", "[block]\nfractal_dimension = 3.0", "run", ["block.fractal_dimension", "3.0", "[2, 3)"]),
+    ("fractal dimension 3.5", "[block]\nfractal_dimension = 3.5", "run", ["block.fractal_dimension", "3.5", "[2, 3]"]),
     ("max degree float", "[block]\nmax_degree = 15.0", "run", ["block.max_degree", "15.0", "an integer"]),
     ("unknown key with suggestion", "[block]\nsise = 1.0", "run", ["block.sise", "unknown key", '"size"']),
     ("unknown section", "[blok]\nsize = 1.0", "run", ["[blok]", "unknown section", '"block"']),

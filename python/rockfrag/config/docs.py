@@ -1,6 +1,7 @@
 """The key table of docs/scenarios.md, generated from the schema.
 
-``python -m rockfrag.config.docs`` prints it; a test holds docs/scenarios.md equal to it.
+``python -m rockfrag.config.docs [docs/scenarios.md]`` prints it or rewrites it in place
+between its markers; a test holds docs/scenarios.md equal to it.
 """
 from __future__ import annotations
 
@@ -25,5 +26,19 @@ def markdown_table() -> str:
     return "\n".join(lines)
 
 
+def rewrite(path: str) -> None:
+    """Replace the table between the markers of the Markdown file at ``path``."""
+    with open(path) as f:
+        text = f.read()
+    start, end = text.index(BEGIN), text.index(END) + len(END)
+    with open(path, "w") as f:
+        f.write(text[:start] + markdown_table() + text[end:])
+
+
 if __name__ == "__main__":
-    print(markdown_table())
+    import sys
+
+    if len(sys.argv) > 1:
+        rewrite(sys.argv[1])
+    else:
+        print(markdown_table())

@@ -90,17 +90,21 @@ class Key:
 
 
 def _shape_keys(section: str, what: str) -> list[Key]:
-    """The rock-shape parameters of spec §2 for the ``what`` rocks of ``section``."""
+    """The rock-shape parameters of spec §2 (``rockfrag_core::geometry::RockParams``) of ``what``."""
     return [
         Key(section, "fractal_dimension", float, 2.3, "-",
             f"fractal dimension D_f of the {what} surfaces (spectral decay |c_n| ∝ n^-(4 - D_f))",
-            Range(2.0, 3.0, high_open=True)),
+            Range(2.0, 3.0)),
+        Key(section, "roughness", float, 0.1, "-", f"RMS relative deviation of the {what} radius "
+            "from harmonic degrees 2..N", Range(0.0, 0.5)),
         Key(section, "elongation", float, 0.8, "-", f"intermediate/long axis ratio b/a of the {what}",
             UNIT_OPEN_CLOSED),
         Key(section, "flatness", float, 0.8, "-", f"short/intermediate axis ratio c/b of the {what}",
             UNIT_OPEN_CLOSED),
         Key(section, "max_degree", int, 15, "-", f"highest spherical-harmonic degree N of the {what}",
-            Range(1, 40)),
+            Range(2, 40)),
+        Key(section, "max_vertices", int, 60, "-", f"most hull vertices of the {what} after "
+            "simplification", Range(8, 1000)),
     ]
 
 
