@@ -1,7 +1,7 @@
 //! Hull, faces and closed-form mass properties of `ConvexPolyhedron`.
 mod common;
 use common::*;
-use rockfrag_core::geometry::ConvexPolyhedron;
+use rockfrag_core::geometry::{fibonacci_sphere, ConvexPolyhedron};
 use rockfrag_core::math::{Mat3, Rot3, Vec3};
 use std::f64::consts::PI;
 
@@ -98,7 +98,7 @@ fn sphere_hull_converges_to_sphere_volume() {
     let errors: Vec<f64> = [100, 400, 1600]
         .iter()
         .map(|&n| {
-            let pts: Vec<Vec3> = fibonacci(n).into_iter().map(|u| u * 2.0).collect();
+            let pts: Vec<Vec3> = fibonacci_sphere(n).into_iter().map(|u| u * 2.0).collect();
             let s = ConvexPolyhedron::from_points(&pts).unwrap();
             assert_valid(&s, 1e-10);
             assert!(s.volume() < exact);

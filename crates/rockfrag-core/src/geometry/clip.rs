@@ -9,7 +9,7 @@
 use super::polyhedron::ConvexPolyhedron;
 use crate::math::Vec3;
 
-/// Vertices within CLIP_TOL · (bounding radius + |centroid|) of the plane count as on it.
+/// Vertices within CLIP_TOL · max |vertex| of the plane count as on it.
 const CLIP_TOL: f64 = 1e-12;
 
 /// What a half-space does to a polyhedron.
@@ -45,18 +45,24 @@ impl ConvexPolyhedron {
             return if offset >= 0.0 { ClipOutcome::Unchanged } else { ClipOutcome::Empty };
         }
         let (n, offset) = (normal / len, offset / len);
-        let eps = CLIP_TOL * (self.bounding_radius() + self.centroid().length());
-        let dist: Vec<f64> = self.vertices().iter().map(|v| n.dot(*v) - offset).collect();
-        let side: Vec<i8> = dist.iter().map(|&s| if s < -eps { -1 } else if s > eps { 1 } else { 0 }).collect();
-        if !side.contains(&1) {
+        // First pass without allocating: most planes of a tessellation miss the cell.
+        let (mut lo, mut hi, mut scale) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+        for v in self.vertices() {
+            let s = n.dot(*v) - offset;
+            (lo, hi, scale) = (lo.min(s), hi.max(s), scale.max(v.length_squared()));
+        }
+        let eps = CLIP_TOL * scale.sqrt();
+        if hi <= eps {
             return ClipOutcome::Unchanged;
         }
-        if !side.contains(&-1) {
+        if lo >= -eps {
             return ClipOutcome::Empty;
         }
+        let dist: Vec<f64> = self.vertices().iter().map(|v| n.dot(*v) - offset).collect();
+        let side: Vec<i8> = dist.iter().map(|&s| if s < -eps { -1 } else if s > eps { 1 } else { 0 }).collect();
+        // A vertex is kept strictly inside and the cap closes the rest: a proper solid.
         match Clipper::new(self, &dist, &side).run(n, offset) {
-            Some(p) if p.volume() > 0.0 => ClipOutcome::Clipped(p),
-            Some(_) => ClipOutcome::Empty,
+            Some(p) => ClipOutcome::Clipped(p),
             None => ClipOutcome::Unchanged,
         }
     }
@@ -109,7 +115,9 @@ impl<'a> Clipper<'a> {
     /// can be formed (fewer than 3 points on the plane: nothing is cut off beyond round-off).
     fn run(mut self, n: Vec3, offset: f64) -> Option<ConvexPolyhedron> {
         let (mut faces, mut normals, mut offsets) = (Vec::new(), Vec::new(), Vec::new());
-        let mut cap_next = vec![u32::MAX; self.vertices.len() + self.poly.edges().len()];
+        // At most one new vertex per edge; edges = vertices + faces − 2 (Euler).
+        let bound = self.vertices.len() + self.poly.vertices().len() + self.poly.faces().len();
+        let mut cap_next = vec![u32::MAX; bound];
         for (k, face) in self.poly.faces().iter().enumerate() {
             if !face.iter().any(|&i| self.side[i as usize] < 0) {
                 continue; // entirely cut off or lying in the plane

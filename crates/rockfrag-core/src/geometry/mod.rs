@@ -6,8 +6,12 @@ mod hull;
 mod laguerre;
 mod mass;
 mod polyhedron;
+mod rock;
+mod simplify;
+mod sphere;
 
 pub use error::GeometryError;
 pub use laguerre::laguerre_cells;
 pub use polyhedron::ConvexPolyhedron;
-
+pub use rock::{random_rock, RockParams};
+pub use sphere::{fibonacci_sphere, harmonic_index, real_harmonics};

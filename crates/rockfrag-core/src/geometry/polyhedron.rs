@@ -2,36 +2,34 @@
 use super::mass::{mass_properties, MassProperties};
 use crate::math::{Mat3, Rot3, SymmetricEigen3, Vec3};
 use std::f64::consts::PI;
+use std::sync::OnceLock;
 
 /// A closed convex polyhedron.
 ///
 /// Faces are polygon loops of vertex indices, counter-clockwise seen from outside, one per
 /// supporting plane (coplanar triangles merged). Face `k` lies in the plane
 /// `face_normals()[k] · x = face_offsets()[k]` with an outward unit normal, so the solid is
-/// `{x : n_k · x ≤ offset_k for all k}`. Mass properties are computed once, at construction.
+/// `{x : n_k · x ≤ offset_k for all k}`. Edges and mass properties are computed once, when
+/// first asked for (intermediate cells of a tessellation never need them).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConvexPolyhedron {
     vertices: Vec<Vec3>,
     faces: Vec<Vec<u32>>,
     normals: Vec<Vec3>,
     offsets: Vec<f64>,
-    edges: Vec<(u32, u32)>,
-    mass: MassProperties,
+    edges: OnceLock<Vec<(u32, u32)>>,
+    mass: OnceLock<MassProperties>,
 }
 
 impl ConvexPolyhedron {
     /// Assemble from parts that already form a closed, outward-oriented convex mesh.
     /// Every vertex must be used by a face.
     pub(crate) fn from_parts(vertices: Vec<Vec3>, faces: Vec<Vec<u32>>, normals: Vec<Vec3>, offsets: Vec<f64>) -> Self {
-        // In a closed, consistently oriented mesh every edge is walked once in each direction:
-        // keeping the a < b direction lists each edge exactly once.
-        let edges = faces
-            .iter()
-            .flat_map(|f| (0..f.len()).map(move |k| (f[k], f[(k + 1) % f.len()])))
-            .filter(|&(a, b)| a < b)
-            .collect();
-        let mass = mass_properties(&vertices, &faces);
-        ConvexPolyhedron { vertices, faces, normals, offsets, edges, mass }
+        ConvexPolyhedron { vertices, faces, normals, offsets, edges: OnceLock::new(), mass: OnceLock::new() }
+    }
+
+    fn mass(&self) -> &MassProperties {
+        self.mass.get_or_init(|| mass_properties(&self.vertices, &self.faces))
     }
 
     /// The vertices.
@@ -56,32 +54,40 @@ impl ConvexPolyhedron {
 
     /// The unique edges as vertex index pairs (a < b).
     pub fn edges(&self) -> &[(u32, u32)] {
-        &self.edges
+        // In a closed, consistently oriented mesh every edge is walked once in each direction:
+        // keeping the a < b direction lists each edge exactly once.
+        self.edges.get_or_init(|| {
+            self.faces
+                .iter()
+                .flat_map(|f| (0..f.len()).map(move |k| (f[k], f[(k + 1) % f.len()])))
+                .filter(|&(a, b)| a < b)
+                .collect()
+        })
     }
 
     /// Volume V.
     pub fn volume(&self) -> f64 {
-        self.mass.volume
+        self.mass().volume
     }
 
     /// Centroid (centre of mass at uniform density).
     pub fn centroid(&self) -> Vec3 {
-        self.mass.centroid
+        self.mass().centroid
     }
 
     /// Inertia tensor about the centroid at unit density (m⁵): I = ∫ (|r|² 1 − r rᵀ) dV.
     pub fn inertia_unit(&self) -> Mat3 {
-        self.mass.inertia_unit
+        self.mass().inertia_unit
     }
 
     /// Inertia tensor about the centroid at the given density (kg·m²).
     pub fn inertia(&self, density: f64) -> Mat3 {
-        self.mass.inertia_unit * density
+        self.mass().inertia_unit * density
     }
 
     /// Principal moments (ascending) and axes (columns, right-handed) of the unit-density inertia.
     pub fn principal_inertia(&self) -> (Vec3, Mat3) {
-        let eig = SymmetricEigen3::new(self.mass.inertia_unit);
+        let eig = SymmetricEigen3::new(self.mass().inertia_unit);
         let mut axes = eig.eigenvectors;
         if axes.determinant() < 0.0 {
             axes.z_axis = -axes.z_axis;
@@ -91,17 +97,17 @@ impl ConvexPolyhedron {
 
     /// Surface area A.
     pub fn surface_area(&self) -> f64 {
-        self.mass.surface_area
+        self.mass().surface_area
     }
 
     /// Size: the volume-equivalent sphere diameter d = (6V/π)^(1/3).
     pub fn size(&self) -> f64 {
-        (6.0 * self.mass.volume / PI).cbrt()
+        (6.0 * self.mass().volume / PI).cbrt()
     }
 
     /// Largest distance of a vertex from the centroid.
     pub fn bounding_radius(&self) -> f64 {
-        self.bounding_radius_about(self.mass.centroid)
+        self.bounding_radius_about(self.mass().centroid)
     }
 
     /// Largest distance of a vertex from `point`.
@@ -111,7 +117,7 @@ impl ConvexPolyhedron {
 
     /// Wadell sphericity ψ = π^(1/3) (6V)^(2/3) / A: 1 for a sphere, ≈ 0.806 for a cube.
     pub fn sphericity(&self) -> f64 {
-        PI.cbrt() * (6.0 * self.mass.volume).powf(2.0 / 3.0) / self.mass.surface_area
+        PI.cbrt() * (6.0 * self.mass().volume).powf(2.0 / 3.0) / self.mass().surface_area
     }
 
     /// The polyhedron moved rigidly: x' = R x + t.

@@ -11,19 +11,6 @@ pub fn cuboid(a: f64, b: f64, c: f64) -> ConvexPolyhedron {
     ConvexPolyhedron::from_points(&pts).unwrap()
 }
 
-/// `n` near-uniform unit directions (Fibonacci sphere).
-pub fn fibonacci(n: usize) -> Vec<Vec3> {
-    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
-    (0..n)
-        .map(|i| {
-            let z = 1.0 - (2 * i + 1) as f64 / n as f64;
-            let r = (1.0 - z * z).sqrt();
-            let phi = golden * i as f64;
-            Vec3::new(r * phi.cos(), r * phi.sin(), z)
-        })
-        .collect()
-}
-
 /// A small deterministic generator for test inputs (xorshift64*), uniform in [0, 1).
 pub struct TestRng(pub u64);
 
