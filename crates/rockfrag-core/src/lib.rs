@@ -12,6 +12,9 @@ pub mod math {
 }
 
 pub mod breakage;
+pub mod contact;
+pub mod dynamics;
 pub mod geometry;
 pub mod material;
 pub mod rng;
+pub mod simulation;

@@ -1,0 +1,77 @@
+//! Sutherland–Hodgman clipping of a small convex polygon by half-spaces, in fixed-size stack
+//! buffers (no allocation in the narrow phase). Hand-written: parry's clipping works on its
+//! own polygon types with heap vectors.
+use crate::math::Vec3;
+
+/// Largest polygon handled; larger inputs are reported as `None` by the caller's fallback.
+pub const MAX_POLYGON: usize = 64;
+
+/// A polygon of at most [`MAX_POLYGON`] points on the stack.
+#[derive(Clone, Copy)]
+pub struct Polygon {
+    points: [Vec3; MAX_POLYGON],
+    len: usize,
+}
+
+impl Polygon {
+    /// An empty polygon.
+    pub fn new() -> Self {
+        Polygon { points: [Vec3::ZERO; MAX_POLYGON], len: 0 }
+    }
+
+    /// Append a point; false if full.
+    pub fn push(&mut self, p: Vec3) -> bool {
+        if self.len == MAX_POLYGON {
+            return false;
+        }
+        self.points[self.len] = p;
+        self.len += 1;
+        true
+    }
+
+    /// The points.
+    pub fn points(&self) -> &[Vec3] {
+        &self.points[..self.len]
+    }
+
+    /// Keep the part with `normal · x ≤ offset`; false if the result would overflow.
+    pub fn clip(&mut self, normal: Vec3, offset: f64) -> bool {
+        let input = *self;
+        self.len = 0;
+        let pts = input.points();
+        for (k, &p) in pts.iter().enumerate() {
+            let q = pts[(k + 1) % pts.len()];
+            let (dp, dq) = (normal.dot(p) - offset, normal.dot(q) - offset);
+            if dp <= 0.0 && !self.push(p) {
+                return false;
+            }
+            if (dp < 0.0) != (dq < 0.0) && dp != dq && (dp > 0.0 || dq > 0.0) && !self.push(p + (q - p) * (dp / (dp - dq))) {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+impl Default for Polygon {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clipping_a_square_by_a_half_plane() {
+        let mut poly = Polygon::new();
+        for p in [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)] {
+            poly.push(p);
+        }
+        assert!(poly.clip(Vec3::X, 0.25));
+        let xs: Vec<f64> = poly.points().iter().map(|p| p.x).collect();
+        assert_eq!(poly.points().len(), 4);
+        assert!(xs.iter().all(|&x| x <= 0.25 + 1e-15) && xs.iter().filter(|&&x| x == 0.25).count() == 2);
+    }
+}

@@ -1,0 +1,141 @@
+//! Contact history: the persistent state of one candidate pair, kept from step to step and
+//! carried over when the broad phase rebuilds its list (keyed by body ids, so adding or
+//! removing bodies never disturbs the other pairs).
+use super::narrow_phase::{ContactGeometry, PairCache};
+use super::normal_law::NormalHistory;
+use crate::math::Vec3;
+
+/// What body a of a pair touches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Contactee {
+    /// Another body, by id.
+    Body(u64),
+    /// A wall, by index (in the order walls were added).
+    Wall(usize),
+}
+
+/// State of one candidate pair (body a, contactee b).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairState {
+    /// Id of body a (the lower id for body pairs).
+    pub a: u64,
+    /// What a touches.
+    pub b: Contactee,
+    /// Index of a in the body arrays (valid between structural changes).
+    pub ia: usize,
+    /// Index of b (body index or wall index).
+    pub ib: usize,
+    /// Narrow-phase cache (separating axis).
+    pub cache: PairCache,
+    /// Current contact geometry; `None` when apart.
+    pub geometry: Option<ContactGeometry>,
+    /// Walton–Braun history.
+    pub normal_history: NormalHistory,
+    /// Tangential spring force on a (N).
+    pub spring: Vec3,
+    /// Normal force magnitude (N).
+    pub normal_force: f64,
+    /// The normal law's force F(δ) (N); `normal_force` is it times the geometry's force factor.
+    pub law_force: f64,
+    /// Overlap at the previous evaluation (m).
+    pub last_overlap: f64,
+    /// Work done by the normal force while the overlap increased, since the contact opened (J).
+    pub loading_work: f64,
+    /// Share of `loading_work` that body a receives (the rest, or all under the full split, goes to b).
+    pub share_a: f64,
+    /// Share of `loading_work` that body b receives.
+    pub share_b: f64,
+    /// Elastic energy stored now, normal + tangential (J).
+    pub elastic: f64,
+    /// Hysteresis dissipation of the last evaluation (J).
+    pub dissipated_normal: f64,
+    /// Friction dissipation of the last evaluation (J).
+    pub dissipated_friction: f64,
+    /// Total force on a (N); b receives its opposite.
+    pub force_a: Vec3,
+    /// Torque on a about its centroid (N m).
+    pub torque_a: Vec3,
+    /// Torque on b about its centroid (N m).
+    pub torque_b: Vec3,
+}
+
+impl PairState {
+    /// A fresh pair with no contact history.
+    pub fn new(a: u64, b: Contactee, ia: usize, ib: usize) -> Self {
+        PairState {
+            a,
+            b,
+            ia,
+            ib,
+            cache: PairCache::default(),
+            geometry: None,
+            normal_history: NormalHistory::default(),
+            spring: Vec3::ZERO,
+            normal_force: 0.0,
+            law_force: 0.0,
+            last_overlap: 0.0,
+            loading_work: 0.0,
+            share_a: 0.0,
+            share_b: 0.0,
+            elastic: 0.0,
+            dissipated_normal: 0.0,
+            dissipated_friction: 0.0,
+            force_a: Vec3::ZERO,
+            torque_a: Vec3::ZERO,
+            torque_b: Vec3::ZERO,
+        }
+    }
+
+    /// Sort key (a id, contactee).
+    pub fn key(&self) -> (u64, Contactee) {
+        (self.a, self.b)
+    }
+
+    /// Forget the contact (it opened): history, forces, loading work. The cache is kept.
+    pub fn open(&mut self) {
+        let cache = self.cache;
+        *self = PairState { cache, ..PairState::new(self.a, self.b, self.ia, self.ib) };
+    }
+}
+
+/// Rebuild `pairs` as the sorted list `keys` ((a id, a index, contactee, b index)), keeping the
+/// state of every pair present in both (both lists sorted by key). `scratch` is reused.
+pub fn merge_pairs(pairs: &mut Vec<PairState>, keys: &[(u64, usize, Contactee, usize)], scratch: &mut Vec<PairState>) {
+    scratch.clear();
+    let mut old = pairs.drain(..).peekable();
+    for &(a, ia, b, ib) in keys {
+        while old.peek().is_some_and(|p| p.key() < (a, b)) {
+            old.next();
+        }
+        let state = match old.peek() {
+            Some(p) if p.key() == (a, b) => {
+                let mut s = old.next().unwrap();
+                s.ia = ia;
+                s.ib = ib;
+                s
+            }
+            _ => PairState::new(a, b, ia, ib),
+        };
+        scratch.push(state);
+    }
+    drop(old);
+    std::mem::swap(pairs, scratch);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn merge_keeps_history_of_surviving_pairs_only() {
+        let mut pairs = vec![PairState::new(1, Contactee::Body(2), 0, 1), PairState::new(1, Contactee::Body(3), 0, 2), PairState::new(2, Contactee::Wall(0), 1, 0)];
+        pairs[1].loading_work = 5.0;
+        pairs[2].loading_work = 7.0;
+        let keys = [(1, 0, Contactee::Body(3), 1), (2, 0, Contactee::Wall(0), 0), (4, 1, Contactee::Body(5), 2)];
+        let mut scratch = Vec::new();
+        merge_pairs(&mut pairs, &keys, &mut scratch);
+        let works: Vec<f64> = pairs.iter().map(|p| p.loading_work).collect();
+        assert_eq!(works, vec![5.0, 7.0, 0.0]);
+        assert_eq!((pairs[0].ia, pairs[0].ib), (0, 1), "indices refreshed");
+    }
+}

@@ -1,0 +1,15 @@
+//! Contacts: broad phase, narrow phase behind one trait, contact history, and the contact
+//! laws as small pure functions (geometry, history, material) -> force, history.
+pub mod broad_phase;
+pub mod clip;
+pub mod history;
+pub mod narrow_phase;
+pub mod normal_law;
+pub mod pair_law;
+pub mod plane_contact;
+pub mod polyhedron_contact;
+pub mod shape;
+pub mod tangential_law;
+
+pub use history::Contactee;
+pub use narrow_phase::{ClipNarrowPhase, ContactGeometry, NarrowPhase};

@@ -1,0 +1,69 @@
+//! The narrow-phase interface: how two placed convex shapes (or a shape and a plane) touch.
+//! One trait so a faster specialised implementation can replace the default one.
+use super::shape::ContactShape;
+use crate::math::{Rot3, Vec3};
+
+/// Geometry of one contact in the world frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactGeometry {
+    /// Unit normal pointing from body a towards body b (or towards the wall).
+    pub normal: Vec3,
+    /// Overlap δ > 0 (m) along the normal.
+    pub overlap: f64,
+    /// Point where the force acts: the centre of the overlap region (see the implementation).
+    pub point: Vec3,
+    /// The force at `point` is the law's force F(δ) times this factor (1 unless the narrow
+    /// phase makes the contact power-consistent, see `plane_contact`).
+    pub force_factor: f64,
+}
+
+/// A shape at its world pose.
+#[derive(Clone, Copy, Debug)]
+pub struct Placed<'a> {
+    /// Shape in the body frame.
+    pub shape: &'a ContactShape,
+    /// World position of the body frame's origin (the centroid).
+    pub position: Vec3,
+    /// Orientation of the body frame.
+    pub orientation: Rot3,
+}
+
+impl Placed<'_> {
+    /// World coordinates of body-frame point `p`.
+    pub fn to_world(&self, p: Vec3) -> Vec3 {
+        self.position + self.orientation * p
+    }
+}
+
+/// Per-pair data a narrow phase keeps between steps.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairCache {
+    /// Last known contact normal or separating axis (world frame, a -> b); zero if unknown.
+    pub axis: Vec3,
+}
+
+/// Contact detection between convex bodies and against planes.
+pub trait NarrowPhase: Send + Sync {
+    /// Contact between two convex bodies, `None` if they do not overlap. Must be symmetric:
+    /// swapping a and b flips the normal and keeps overlap and point.
+    fn polyhedra(&self, a: Placed, b: Placed, cache: &mut PairCache) -> Option<ContactGeometry>;
+    /// Contact of a convex body with the half-space behind the plane through `point` with
+    /// unit outward `normal`; the returned normal points from the body into the wall.
+    fn plane(&self, body: Placed, point: Vec3, normal: Vec3) -> Option<ContactGeometry>;
+}
+
+/// The default narrow phase: depth-weighted vertex centroid against planes
+/// ([`super::plane_contact`]), cached separating axis + GJK/EPA + clipped face manifold between
+/// polyhedra ([`super::polyhedron_contact`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ClipNarrowPhase;
+
+impl NarrowPhase for ClipNarrowPhase {
+    fn polyhedra(&self, a: Placed, b: Placed, cache: &mut PairCache) -> Option<ContactGeometry> {
+        super::polyhedron_contact::polyhedron_contact(a, b, cache)
+    }
+
+    fn plane(&self, body: Placed, point: Vec3, normal: Vec3) -> Option<ContactGeometry> {
+        super::plane_contact::plane_contact(body, point, normal)
+    }
+}

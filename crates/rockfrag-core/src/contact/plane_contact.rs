@@ -1,0 +1,105 @@
+//! Convex polyhedron against a planar wall.
+//!
+//! The wall is the half-space behind the plane (n · (x − p) < 0). Every vertex behind it
+//! penetrates by d_k = n · (p − x_k). The overlap is the smooth maximum (p-norm, p = 8)
+//!
+//! ```text
+//! δ = (Σ d_k^p)^(1/p),   w_k = ∂δ/∂d_k = (d_k / δ)^(p−1)
+//! ```
+//! and the law's force F(δ) acts as the wrench −∂U/∂q of U(δ(q)): a normal force F·Σw_k at
+//! the point Σ w_k x_k / Σ w_k (moved half the mean depth back towards the plane). The contact
+//! is therefore exactly power-consistent (the work done on the bodies is ∫ F dδ), so an
+//! elastic contact conserves energy and a box resting on a face cannot pump energy into
+//! rocking; the point moves continuously as vertices start or stop touching, and a face lying
+//! flat is pushed at its centre (a face-down cube rebounds without spin). The price: a contact
+//! through N equally deep vertices is N^(2/p) times stiffer than a single-vertex one (1.41 for
+//! a square face), which changes neither restitution nor loading work. Hand-written: parry has
+//! no power-consistent manifold.
+use super::narrow_phase::{ContactGeometry, Placed};
+use crate::math::Vec3;
+
+/// Exponent p of the smooth maximum.
+pub const SMOOTH_MAX_EXPONENT: i32 = 8;
+
+/// Contact of `body` with the wall through `point` with outward unit `normal`.
+pub fn plane_contact(body: Placed, point: Vec3, normal: Vec3) -> Option<ContactGeometry> {
+    let local_normal = body.orientation.inverse() * normal;
+    let base = normal.dot(point - body.position);
+    let deepest = body.shape.vertices.iter().map(|v| base - local_normal.dot(*v)).fold(0.0, f64::max);
+    if deepest <= 0.0 {
+        return None;
+    }
+    // Sums of (d_k/deepest)^(p−1) and ^p, scaled by the deepest depth for range safety.
+    let (mut sum_w, mut sum_p, mut weighted, mut depth_w) = (0.0, 0.0, Vec3::ZERO, 0.0);
+    for v in &body.shape.vertices {
+        let depth = base - local_normal.dot(*v);
+        if depth > 0.0 {
+            let r = depth / deepest;
+            let w = r.powi(SMOOTH_MAX_EXPONENT - 1);
+            sum_w += w;
+            sum_p += w * r;
+            weighted += *v * w;
+            depth_w += w * depth;
+        }
+    }
+    let norm = sum_p.powf(1.0 / SMOOTH_MAX_EXPONENT as f64);
+    let overlap = deepest * norm;
+    // w_k = (d_k/δ)^(p−1) = r_k^(p−1) / norm^(p−1).
+    let force_factor = sum_w / norm.powi(SMOOTH_MAX_EXPONENT - 1);
+    let centroid = body.to_world(weighted / sum_w);
+    Some(ContactGeometry { normal: -normal, overlap, point: centroid + normal * (0.5 * depth_w / sum_w), force_factor })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::shape::{cuboid, ContactShape};
+    use crate::math::Rot3;
+
+    fn cube() -> ContactShape {
+        ContactShape::new(&cuboid(1.0, 1.0, 1.0)).unwrap()
+    }
+
+    #[test]
+    fn face_edge_and_vertex_on_the_floor() {
+        let c = cube();
+        // Face down, 1 mm deep: point under the centre.
+        let face = Placed { shape: &c, position: Vec3::new(0.3, -0.2, 0.499), orientation: Rot3::IDENTITY };
+        let g = plane_contact(face, Vec3::ZERO, Vec3::Z).unwrap();
+        let four = 4f64.powf(1.0 / 8.0);
+        assert!((g.overlap - 1e-3 * four).abs() < 1e-12 && (g.normal + Vec3::Z).length() < 1e-15, "{g:?}");
+        assert!((g.force_factor - four).abs() < 1e-12, "Σ w_k = 4^(1/p) for four equal depths");
+        assert!((g.point - Vec3::new(0.3, -0.2, -5e-4)).length() < 1e-12, "{:?}", g.point);
+        // Edge down (45° about x): overlap 1 mm, point on the edge's midpoint.
+        let h = 0.5 * 2f64.sqrt();
+        let edge = Placed { shape: &c, position: Vec3::new(0.0, 0.0, h - 1e-3), orientation: Rot3::from_rotation_x(std::f64::consts::FRAC_PI_4) };
+        let g = plane_contact(edge, Vec3::ZERO, Vec3::Z).unwrap();
+        assert!((g.overlap - 1e-3 * 2f64.powf(0.125)).abs() < 1e-9 && (g.point - Vec3::new(0.0, 0.0, -5e-4)).length() < 1e-9, "{g:?}");
+        // Vertex down: the body diagonal along z.
+        let q = Rot3::from_rotation_arc(Vec3::new(1.0, 1.0, 1.0).normalize(), -Vec3::Z);
+        let vertex = Placed { shape: &c, position: Vec3::new(1.0, 2.0, 0.5 * 3f64.sqrt() - 2e-3), orientation: q };
+        let g = plane_contact(vertex, Vec3::ZERO, Vec3::Z).unwrap();
+        assert!((g.overlap - 2e-3).abs() < 1e-9 && (g.point - Vec3::new(1.0, 2.0, -1e-3)).length() < 1e-9 && (g.force_factor - 1.0).abs() < 1e-12, "{g:?}");
+        // Clear of the floor.
+        let above = Placed { shape: &c, position: Vec3::new(0.0, 0.0, 0.6), orientation: Rot3::IDENTITY };
+        assert!(plane_contact(above, Vec3::ZERO, Vec3::Z).is_none());
+    }
+
+    /// The wrench is −∂U/∂q: the power F·Σw·(normal rate at the point) equals F dδ/dt.
+    #[test]
+    fn force_is_power_consistent_with_the_overlap() {
+        let c = cube();
+        let pose = |t: f64| (Vec3::new(0.0, 0.0, 0.49 - 0.01 * t), Rot3::from_rotation_x(0.05 + 0.2 * t) * Rot3::from_rotation_y(0.03));
+        let (x, q) = pose(0.0);
+        let g = plane_contact(Placed { shape: &c, position: x, orientation: q }, Vec3::ZERO, Vec3::Z).unwrap();
+        let h = 1e-6;
+        let (x1, q1) = pose(h);
+        let g1 = plane_contact(Placed { shape: &c, position: x1, orientation: q1 }, Vec3::ZERO, Vec3::Z).unwrap();
+        let rate = (g1.overlap - g.overlap) / h;
+        // Velocity of the body point at the force point: v + ω × r (ω about x at 0.2 rad/s).
+        let (v, omega) = (Vec3::new(0.0, 0.0, -0.01), q * Vec3::ZERO + Vec3::X * 0.2);
+        let point_rate = -(v + omega.cross(g.point - x)).dot(Vec3::Z);
+        println!("dδ/dt = {rate:.6e}, Σw · (rate at point) = {:.6e}", g.force_factor * point_rate);
+        assert!((rate - g.force_factor * point_rate).abs() < 1e-5 * rate.abs());
+    }
+}

@@ -1,0 +1,158 @@
+//! Convex polyhedron against convex polyhedron.
+//!
+//! 1. Cached separating axis (warm start): if the axis kept from the previous step still
+//!    separates the two support intervals, the pair is apart and nothing else is computed.
+//! 2. Otherwise GJK, and EPA when they overlap (parry3d-f64), warm-started from the cached
+//!    axis: the overlap δ is the penetration depth (continuous as bodies move and rotate) and
+//!    n its direction (a -> b).
+//! 3. Contact point, the centre of the overlap region: the face of either body best aligned
+//!    with n is the reference face, the other body's face most opposed to it the incident face;
+//!    the incident face is clipped by the reference face's side planes, and the point is the
+//!    depth-weighted centroid of the clipped points below the reference plane, moved back half
+//!    the mean depth (face-on-face contacts push at the middle of the overlap polygon, an edge
+//!    at the middle of its submerged part, a vertex at the vertex). With no clipped point
+//!    (edge crossing edge) it is the midpoint of the EPA witness points.
+//! The reference face is chosen by alignment, not by argument order, so swapping a and b gives
+//! the same point and the opposite normal.
+use super::clip::Polygon;
+use super::narrow_phase::{ContactGeometry, PairCache, Placed};
+use crate::math::{Pose3, Vec3};
+use parry3d_f64::query::contact::contact_support_map_support_map_with_params;
+use parry3d_f64::query::gjk::{GJKResult, VoronoiSimplex};
+
+/// Gap between the support intervals of a and b along the world axis `n` (> 0: separated).
+fn gap_along(a: Placed, b: Placed, n: Vec3) -> f64 {
+    let max_a = a.position.dot(n) + a.shape.support(a.orientation.inverse() * n);
+    let min_b = b.position.dot(n) - b.shape.support(b.orientation.inverse() * -n);
+    min_b - max_a
+}
+
+/// Contact between a and b (see the module doc).
+pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option<ContactGeometry> {
+    if cache.axis != Vec3::ZERO && gap_along(a, b, cache.axis) > 0.0 {
+        return None;
+    }
+    let pose_a = Pose3::from_parts(a.position, a.orientation);
+    let pose_b = Pose3::from_parts(b.position, b.orientation);
+    let pos12 = pose_a.inv_mul(&pose_b);
+    let init = (cache.axis != Vec3::ZERO).then(|| a.orientation.inverse() * cache.axis);
+    let mut simplex = VoronoiSimplex::new();
+    match contact_support_map_support_map_with_params(&pos12, &a.shape.hull, &b.shape.hull, 0.0, &mut simplex, init) {
+        GJKResult::ClosestPoints(p1, p2, n1) => {
+            let normal = a.orientation * n1;
+            let overlap = -(p2 - p1).dot(n1);
+            cache.axis = normal;
+            if overlap <= 0.0 {
+                return None;
+            }
+            let witness_mid = pose_a * ((p1 + p2) * 0.5);
+            let point = clipped_centre(a, b, normal).unwrap_or(witness_mid);
+            Some(ContactGeometry { normal, overlap, point, force_factor: 1.0 })
+        }
+        GJKResult::NoIntersection(dir) => {
+            let axis = a.orientation * dir;
+            cache.axis = if gap_along(a, b, axis) > 0.0 { axis } else { -axis };
+            None
+        }
+        _ => None,
+    }
+}
+
+/// Depth-weighted centre of the incident face clipped by the reference face (module doc, 3).
+fn clipped_centre(a: Placed, b: Placed, normal: Vec3) -> Option<Vec3> {
+    let (fa, align_a) = a.shape.most_aligned_face(a.orientation.inverse() * normal);
+    let (fb, align_b) = b.shape.most_aligned_face(b.orientation.inverse() * -normal);
+    let (reference, ref_face, incident, n) = if align_a >= align_b { (a, fa, b, normal) } else { (b, fb, a, -normal) };
+    let ref_normal = reference.orientation * reference.shape.face_normals[ref_face];
+    let ref_offset = ref_normal.dot(reference.position) + reference.shape.face_offsets[ref_face];
+    let (inc_face, _) = incident.shape.most_aligned_face(incident.orientation.inverse() * -n);
+    let mut polygon = Polygon::new();
+    for &v in incident.shape.face(inc_face) {
+        if !polygon.push(incident.to_world(incident.shape.vertices[v])) {
+            return None;
+        }
+    }
+    let loop_ = reference.shape.face(ref_face);
+    let centre = loop_.iter().map(|&v| reference.to_world(reference.shape.vertices[v])).fold(Vec3::ZERO, |s, p| s + p) / loop_.len() as f64;
+    for (k, &v) in loop_.iter().enumerate() {
+        let p = reference.to_world(reference.shape.vertices[v]);
+        let q = reference.to_world(reference.shape.vertices[loop_[(k + 1) % loop_.len()]]);
+        let mut side = (q - p).cross(ref_normal);
+        if side.dot(centre - p) > 0.0 {
+            side = -side;
+        }
+        let side = side.normalize_or_zero();
+        if !polygon.clip(side, side.dot(p)) {
+            return None;
+        }
+    }
+    let (mut weight, mut weighted, mut depth2) = (0.0, Vec3::ZERO, 0.0);
+    for &p in polygon.points() {
+        let depth = ref_offset - ref_normal.dot(p);
+        if depth > 0.0 {
+            weight += depth;
+            weighted += p * depth;
+            depth2 += depth * depth;
+        }
+    }
+    (weight > 0.0).then(|| weighted / weight + ref_normal * (0.5 * depth2 / weight))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::shape::{cuboid, ContactShape};
+    use crate::math::Rot3;
+    use std::f64::consts::FRAC_PI_4;
+
+    fn placed(shape: &ContactShape, position: Vec3, orientation: Rot3) -> Placed<'_> {
+        Placed { shape, position, orientation }
+    }
+
+    fn both_ways(a: Placed, b: Placed) -> (ContactGeometry, ContactGeometry) {
+        let ab = polyhedron_contact(a, b, &mut PairCache::default()).expect("touching");
+        let ba = polyhedron_contact(b, a, &mut PairCache::default()).expect("touching");
+        assert!((ab.overlap - ba.overlap).abs() < 1e-12, "{ab:?} {ba:?}");
+        assert!((ab.normal + ba.normal).length() < 1e-9 && (ab.point - ba.point).length() < 1e-9, "{ab:?} {ba:?}");
+        (ab, ba)
+    }
+
+    #[test]
+    fn face_on_face_pushes_at_the_overlap_centre() {
+        let big = ContactShape::new(&cuboid(2.0, 2.0, 1.0)).unwrap();
+        let small = ContactShape::new(&cuboid(0.5, 0.5, 0.5)).unwrap();
+        let a = placed(&big, Vec3::ZERO, Rot3::IDENTITY);
+        let b = placed(&small, Vec3::new(0.3, -0.4, 0.5 + 0.25 - 1e-3), Rot3::from_rotation_z(0.3));
+        let (g, _) = both_ways(a, b);
+        assert!((g.overlap - 1e-3).abs() < 1e-9 && (g.normal - Vec3::Z).length() < 1e-9, "{g:?}");
+        assert!((g.point - Vec3::new(0.3, -0.4, 0.5 - 5e-4)).length() < 1e-9, "{g:?}");
+    }
+
+    #[test]
+    fn edge_and_vertex_on_a_face() {
+        let big = ContactShape::new(&cuboid(2.0, 2.0, 1.0)).unwrap();
+        let cube = ContactShape::new(&cuboid(0.5, 0.5, 0.5)).unwrap();
+        let a = placed(&big, Vec3::ZERO, Rot3::IDENTITY);
+        let h = 0.25 * 2f64.sqrt();
+        let edge = placed(&cube, Vec3::new(0.1, 0.2, 0.5 + h - 2e-3), Rot3::from_rotation_x(FRAC_PI_4));
+        let (g, _) = both_ways(a, edge);
+        assert!((g.overlap - 2e-3).abs() < 1e-9 && (g.normal - Vec3::Z).length() < 1e-9, "{g:?}");
+        assert!((g.point - Vec3::new(0.1, 0.2, 0.5 - 1e-3)).length() < 1e-9, "{g:?}");
+        let q = Rot3::from_rotation_arc(Vec3::new(1.0, 1.0, 1.0).normalize(), -Vec3::Z);
+        let vertex = placed(&cube, Vec3::new(-0.3, 0.0, 0.5 + 0.25 * 3f64.sqrt() - 1e-3), q);
+        let (g, _) = both_ways(a, vertex);
+        assert!((g.overlap - 1e-3).abs() < 1e-9 && (g.point - Vec3::new(-0.3, 0.0, 0.5 - 5e-4)).length() < 1e-9, "{g:?}");
+    }
+
+    #[test]
+    fn cached_axis_skips_separated_pairs_and_is_refreshed() {
+        let cube = ContactShape::new(&cuboid(1.0, 1.0, 1.0)).unwrap();
+        let a = placed(&cube, Vec3::ZERO, Rot3::IDENTITY);
+        let b = placed(&cube, Vec3::new(1.2, 0.3, 0.0), Rot3::from_rotation_z(0.2));
+        let mut cache = PairCache::default();
+        assert!(polyhedron_contact(a, b, &mut cache).is_none());
+        assert!(gap_along(a, b, cache.axis) > 0.0, "a separating axis is cached: {cache:?}");
+        let closer = placed(&cube, Vec3::new(0.95, 0.3, 0.0), Rot3::from_rotation_z(0.2));
+        assert!(polyhedron_contact(a, closer, &mut cache).is_some());
+    }
+}

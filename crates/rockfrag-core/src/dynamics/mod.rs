@@ -1,0 +1,24 @@
+//! Rigid-body dynamics: body storage (structure of arrays), integrator, walls, time step,
+//! energy bookkeeping, sleeping, and the [`World`] that ties them to the contact layer.
+pub mod body;
+pub mod energy;
+pub mod error;
+pub mod parallel;
+pub mod rotation;
+pub mod sleep;
+pub mod time_step;
+pub mod timings;
+pub mod wall;
+pub mod world;
+mod world_forces;
+mod world_step;
+
+pub use body::{BodyDesc, BodyId};
+pub use energy::EnergyBalance;
+pub use error::EngineError;
+pub use sleep::SleepSettings;
+pub use time_step::TimeStep;
+pub use timings::StepTimings;
+pub use wall::Wall;
+pub use world::{ContactInfo, EnergyPartition, World};
+pub use crate::contact::Contactee;

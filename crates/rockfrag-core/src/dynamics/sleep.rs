@@ -1,0 +1,23 @@
+//! Sleeping: a body whose speed (translational, and angular times its bounding radius) stays
+//! below `speed` for `duration` seconds is put to sleep: its velocities are zeroed (the kinetic
+//! energy is booked as numerical dissipation) and it is not integrated. Contacts between two
+//! bodies that are asleep or fixed are frozen with their forces kept. A sleeping body wakes
+//! when an awake body moving faster than `speed` touches it. This is how the part of a bed that
+//! an impact never reaches costs nothing.
+
+/// Sleep settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SleepSettings {
+    /// On or off (on by default).
+    pub enabled: bool,
+    /// Speed threshold (m/s).
+    pub speed: f64,
+    /// Time a body must stay below the threshold (s).
+    pub duration: f64,
+}
+
+impl Default for SleepSettings {
+    fn default() -> Self {
+        SleepSettings { enabled: true, speed: 1e-3, duration: 0.02 }
+    }
+}

@@ -1,0 +1,168 @@
+//! The force pass of a step: narrow phase over the candidate pairs (parallel), contact laws
+//! (parallel), then accumulation onto the bodies in pair order (serial, so the sums are the
+//! same on any number of threads). Pairs whose two sides are asleep or fixed are frozen: not
+//! recomputed, their forces kept.
+use super::body::Bodies;
+use super::error::EngineError;
+use super::parallel::each_mut;
+use super::world::{EnergyPartition, World};
+use crate::contact::history::{Contactee, PairState};
+use crate::contact::narrow_phase::{NarrowPhase, Placed};
+use crate::contact::normal_law::walton_braun;
+use crate::contact::pair_law::{pair_law, particle_stiffness};
+use crate::contact::tangential_law::coulomb_spring;
+use crate::material::Material;
+use crate::math::Vec3;
+use std::time::Instant;
+
+/// Read-only view of what the laws need.
+struct LawContext<'a> {
+    bodies: &'a Bodies,
+    materials: &'a [Material],
+    walls: &'a [super::wall::Wall],
+    tangential_ratio: f64,
+    partition: EnergyPartition,
+    /// Time over which velocities turn into tangential displacement (0: re-evaluation).
+    dt: f64,
+}
+
+fn placed(b: &Bodies, i: usize) -> Placed<'_> {
+    Placed { shape: &b.contact_shapes[i], position: b.positions[i], orientation: b.orientations[i] }
+}
+
+/// Whether the pair can change this step (one side moves).
+fn active(b: &Bodies, p: &PairState) -> bool {
+    b.moves(p.ia) || matches!(p.b, Contactee::Body(_)) && b.moves(p.ib)
+}
+
+fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState) {
+    let reach = b.radii[p.ia] + b.radii[p.ib];
+    p.geometry = if (b.positions[p.ia] - b.positions[p.ib]).length_squared() > reach * reach {
+        None
+    } else {
+        narrow.polyhedra(placed(b, p.ia), placed(b, p.ib), &mut p.cache)
+    };
+}
+
+fn point_velocity(b: &Bodies, i: usize, point: Vec3) -> Vec3 {
+    b.velocities[i] + b.angular_velocities[i].cross(point - b.positions[i])
+}
+
+/// Contact laws for one pair: normal (Walton–Braun), tangential (Coulomb spring), loading work.
+fn apply_laws(cx: &LawContext, p: &mut PairState) {
+    let Some(g) = p.geometry else {
+        p.open();
+        return;
+    };
+    let b = cx.bodies;
+    let (ia, ib) = (p.ia, p.ib);
+    let mat_a = &cx.materials[b.materials[ia]];
+    let k_a = b.stiffnesses[ia];
+    let (mat_b, k_b, v_b) = match p.b {
+        Contactee::Body(_) => (&cx.materials[b.materials[ib]], b.stiffnesses[ib], point_velocity(b, ib, g.point)),
+        Contactee::Wall(w) => {
+            let m = &cx.materials[cx.walls[w].material];
+            (m, particle_stiffness(m, b.sizes[ia]), Vec3::ZERO)
+        }
+    };
+    let law = pair_law(k_a, k_b, mat_a, mat_b, cx.tangential_ratio);
+    let normal = walton_braun(&law.normal, g.overlap, &mut p.normal_history);
+    if g.overlap > p.last_overlap {
+        p.loading_work += 0.5 * (normal.force + p.law_force) * (g.overlap - p.last_overlap);
+    }
+    let normal_force = normal.force * g.force_factor;
+    let relative = point_velocity(b, ia, g.point) - v_b;
+    let tangential = coulomb_spring(law.tangential, law.friction, normal_force, g.normal, relative * cx.dt, &mut p.spring);
+    p.law_force = normal.force;
+    p.normal_force = normal_force;
+    p.last_overlap = g.overlap;
+    (p.share_a, p.share_b) = match cx.partition {
+        EnergyPartition::Compliance => (law.share_a, 1.0 - law.share_a),
+        EnergyPartition::Full => (1.0, 1.0),
+    };
+    p.elastic = normal.elastic_energy + tangential.elastic_energy;
+    p.dissipated_normal = normal.dissipated;
+    p.dissipated_friction = tangential.dissipated;
+    p.force_a = -g.normal * normal_force + tangential.force;
+    p.torque_a = (g.point - b.positions[ia]).cross(p.force_a);
+    p.torque_b = match p.b {
+        Contactee::Body(_) => (g.point - b.positions[ib]).cross(-p.force_a),
+        Contactee::Wall(_) => Vec3::ZERO,
+    };
+}
+
+impl World {
+    /// Contact forces at the current positions; `dt` turns velocities into tangential
+    /// displacement (0 re-evaluates without moving). Returns (narrow, laws) seconds.
+    pub(super) fn compute_forces(&mut self, dt: f64) -> Result<(f64, f64), EngineError> {
+        let t0 = Instant::now();
+        let b = &self.bodies;
+        let narrow = &*self.narrow;
+        each_mut(&mut self.pairs, |_, p| {
+            if active(b, p) {
+                narrow_body_pair(b, narrow, p);
+            }
+        });
+        let walls = &self.walls;
+        each_mut(&mut self.wall_pairs, |_, p| {
+            if active(b, p) {
+                let w = walls[p.ib];
+                p.geometry = narrow.plane(placed(b, p.ia), w.point, w.normal);
+            }
+        });
+        let t1 = Instant::now();
+        let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, dt };
+        for list in [&mut self.pairs, &mut self.wall_pairs] {
+            each_mut(list, |_, p| {
+                if active(cx.bodies, p) {
+                    apply_laws(&cx, p);
+                }
+            });
+        }
+        self.accumulate();
+        self.forces_valid = true;
+        let t2 = Instant::now();
+        self.check_state()?;
+        Ok(((t1 - t0).as_secs_f64(), (t2 - t1).as_secs_f64()))
+    }
+
+    /// Sum pair forces onto bodies in pair order; dissipation, loading energies, waking.
+    fn accumulate(&mut self) {
+        let b = &mut self.bodies;
+        b.forces.iter_mut().for_each(|f| *f = Vec3::ZERO);
+        b.torques.iter_mut().for_each(|t| *t = Vec3::ZERO);
+        b.loading_energies.iter_mut().for_each(|e| *e = 0.0);
+        b.peak_contacts.iter_mut().for_each(|p| *p = None);
+        let wake_speed = self.sleep.speed;
+        for p in self.pairs.iter().chain(&self.wall_pairs) {
+            let Some(g) = p.geometry else { continue };
+            let (ia, ib) = (p.ia, p.ib);
+            let is_body = matches!(p.b, Contactee::Body(_));
+            if b.moves(ia) || is_body && b.moves(ib) {
+                self.dissipated_normal += p.dissipated_normal;
+                self.dissipated_friction += p.dissipated_friction;
+            }
+            b.forces[ia] += p.force_a;
+            b.torques[ia] += p.torque_a;
+            add_loading(b, ia, g.point, p.share_a * p.loading_work);
+            if is_body {
+                b.forces[ib] -= p.force_a;
+                b.torques[ib] += p.torque_b;
+                add_loading(b, ib, g.point, p.share_b * p.loading_work);
+                for (mover, sleeper) in [(ia, ib), (ib, ia)] {
+                    if b.asleep[sleeper] && b.moves(mover) && (b.velocities[mover].length() > wake_speed || b.angular_velocities[mover].length() * b.radii[mover] > wake_speed) {
+                        b.asleep[sleeper] = false;
+                        b.quiet_time[sleeper] = 0.0;
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn add_loading(b: &mut Bodies, i: usize, point: Vec3, work: f64) {
+    b.loading_energies[i] += work;
+    if b.peak_contacts[i].is_none_or(|(_, w)| work > w) {
+        b.peak_contacts[i] = Some((point, work));
+    }
+}

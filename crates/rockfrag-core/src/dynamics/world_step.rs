@@ -1,0 +1,195 @@
+//! Stepping a [`World`]: velocity Verlet (kick–drift–kick) for translation, the symmetric
+//! free-rotor splitting of `rotation` for orientation, with contact forces evaluated once per
+//! step at the drifted positions.
+//!
+//! ```text
+//! v += (F/m + g) h/2;  L += τ h/2            (kick)
+//! x += v h;  q ← free_rotor(q, L, I, h)     (drift)
+//! F, τ ← contacts(x, q, v, ω)               (broad phase, narrow phase, laws)
+//! v += (F/m + g) h/2;  L += τ h/2            (kick)
+//! ```
+//! Tangential displacements use the mid-step velocities, which are exactly those of the drift.
+use super::error::EngineError;
+use super::parallel::{each_mut, each_mut2};
+use super::rotation::{angular_velocity, free_rotor_step};
+use super::world::World;
+use crate::contact::history::{merge_pairs, Contactee};
+use crate::math::Vec3;
+use std::time::Instant;
+
+/// Speeds above this (m/s) are taken as a numerical explosion.
+const EXPLOSION_SPEED: f64 = 1e4;
+
+impl World {
+    /// Advance one time step.
+    pub fn step_once(&mut self) -> Result<(), EngineError> {
+        if let Some(e) = self.pending_error.take() {
+            return Err(e);
+        }
+        self.dt = self.time_step.resolve(self.dt_bound)?;
+        if !self.dt.is_finite() {
+            self.dt = 0.0;
+            return Err(EngineError::InvalidInput { name: "dt", value: "automatic".into(), allowed: "a moving body to derive it from, or TimeStep::Fixed" });
+        }
+        let h = self.dt;
+        let t0 = Instant::now();
+        if self.pairs_dirty || !self.forces_valid {
+            self.rebuild_pairs();
+            self.compute_forces(0.0)?;
+        }
+        let t1 = Instant::now();
+        self.kick(0.5 * h);
+        self.drift(h);
+        let t2 = Instant::now();
+        if self.needs_rebuild() {
+            self.rebuild_pairs();
+        }
+        let t3 = Instant::now();
+        let (narrow, laws) = self.compute_forces(h)?;
+        let t4 = Instant::now();
+        self.kick(0.5 * h);
+        self.update_sleep(h);
+        let t5 = Instant::now();
+        self.time += h;
+        let tm = &mut self.timings;
+        tm.steps += 1;
+        tm.broad_phase += (t1 - t0).as_secs_f64() + (t3 - t2).as_secs_f64();
+        tm.narrow_phase += narrow;
+        tm.laws += laws;
+        tm.integration += (t2 - t1).as_secs_f64() + (t5 - t4).as_secs_f64();
+        Ok(())
+    }
+
+    /// Advance `n` steps (stops at the first error).
+    pub fn step(&mut self, n: usize) -> Result<(), EngineError> {
+        for _ in 0..n {
+            self.step_once()?;
+        }
+        Ok(())
+    }
+
+    /// Half kick: forces and torques of the last evaluation, gravity, optional damping.
+    fn kick(&mut self, h: f64) {
+        let b = &mut self.bodies;
+        let (g, c) = (self.gravity, self.damping);
+        let damp = (-c * h).exp();
+        let (masses, forces, fixed, asleep) = (&b.masses, &b.forces, &b.fixed, &b.asleep);
+        let moves = |i: usize| !fixed[i] && !asleep[i];
+        self.scratch.clear();
+        self.scratch.resize(b.len(), 0.0);
+        each_mut2(&mut b.velocities, &mut self.scratch, |i, v, lost| {
+            if moves(i) {
+                *v += (forces[i] / masses[i] + g) * h;
+                if c > 0.0 {
+                    *lost = 0.5 * masses[i] * v.length_squared() * (1.0 - damp * damp);
+                    *v *= damp;
+                }
+            }
+        });
+        let torques = &b.torques;
+        each_mut(&mut b.angular_momenta, |i, l| {
+            if moves(i) {
+                *l = (*l + torques[i] * h) * damp;
+            }
+        });
+        let (q, l, inertia) = (&b.orientations, &b.angular_momenta, &b.inertias);
+        each_mut(&mut b.angular_velocities, |i, w| {
+            if moves(i) {
+                *w = angular_velocity(q[i], l[i], inertia[i]);
+            }
+        });
+        if c > 0.0 {
+            // Rotational energy removed: ½ ω·L (1 − e^{−2ch}) / e^{−2ch} of the damped state.
+            let rotational: f64 = (0..b.len()).filter(|&i| moves(i)).map(|i| 0.5 * b.angular_velocities[i].dot(b.angular_momenta[i]) * (1.0 / (damp * damp) - 1.0)).sum();
+            self.dissipated_numerical += self.scratch.iter().sum::<f64>() + rotational;
+        }
+    }
+
+    /// Drift: positions and orientations over `h` with the mid-step velocities.
+    fn drift(&mut self, h: f64) {
+        let b = &mut self.bodies;
+        let (fixed, asleep) = (&b.fixed, &b.asleep);
+        let moves = |i: usize| !fixed[i] && !asleep[i];
+        let v = &b.velocities;
+        each_mut(&mut b.positions, |i, x| {
+            if moves(i) {
+                *x += v[i] * h;
+            }
+        });
+        let (l, inertia) = (&b.angular_momenta, &b.inertias);
+        each_mut2(&mut b.orientations, &mut b.angular_velocities, |i, q, w| {
+            if moves(i) && l[i] != Vec3::ZERO {
+                free_rotor_step(q, l[i], inertia[i], h);
+                *w = angular_velocity(*q, l[i], inertia[i]);
+            }
+        });
+    }
+
+    /// Whether some moving body has left its Verlet margin since the last rebuild.
+    fn needs_rebuild(&self) -> bool {
+        let b = &self.bodies;
+        let m = self.margin_fraction;
+        (0..b.len()).any(|i| b.moves(i) && (b.positions[i] - b.anchors[i]).length_squared() > (m * b.radii[i]).powi(2))
+    }
+
+    /// Rebuild the candidate pairs (bodies and walls), keeping the history of surviving pairs.
+    pub(super) fn rebuild_pairs(&mut self) {
+        let b = &mut self.bodies;
+        let m = 1.0 + self.margin_fraction;
+        self.inflated.clear();
+        self.inflated.extend(b.radii.iter().map(|r| r * m));
+        let fixed = &b.fixed;
+        self.sweep.pairs(&b.positions, &self.inflated, |i, j| fixed[i] && fixed[j], &mut self.index_pairs);
+        self.candidate_keys.clear();
+        self.candidate_keys.extend(self.index_pairs.iter().map(|&(i, j)| (b.ids[i], i, Contactee::Body(b.ids[j]), j)));
+        merge_pairs(&mut self.pairs, &self.candidate_keys, &mut self.scratch_pairs);
+        self.candidate_keys.clear();
+        for i in (0..b.len()).filter(|&i| !b.fixed[i]) {
+            for (w, wall) in self.walls.iter().enumerate() {
+                if wall.normal.dot(b.positions[i] - wall.point) < self.inflated[i] {
+                    self.candidate_keys.push((b.ids[i], i, Contactee::Wall(w), w));
+                }
+            }
+        }
+        merge_pairs(&mut self.wall_pairs, &self.candidate_keys, &mut self.scratch_pairs);
+        b.anchors.copy_from_slice(&b.positions);
+        self.pairs_dirty = false;
+    }
+
+    /// Sleep bookkeeping after the step (see `sleep`).
+    fn update_sleep(&mut self, h: f64) {
+        if !self.sleep.enabled {
+            return;
+        }
+        let s = self.sleep;
+        for i in 0..self.bodies.len() {
+            let b = &mut self.bodies;
+            if !b.moves(i) {
+                continue;
+            }
+            if b.velocities[i].length() < s.speed && b.angular_velocities[i].length() * b.radii[i] < s.speed {
+                b.quiet_time[i] += h;
+                if b.quiet_time[i] >= s.duration {
+                    self.stop(i);
+                    self.bodies.asleep[i] = true;
+                }
+            } else {
+                b.quiet_time[i] = 0.0;
+            }
+        }
+    }
+
+    /// Error if a moving body's state is not finite or explodes.
+    pub(super) fn check_state(&self) -> Result<(), EngineError> {
+        let b = &self.bodies;
+        for i in (0..b.len()).filter(|&i| b.moves(i)) {
+            let checks = [("position", b.positions[i].length()), ("contact force", b.forces[i].length()), ("torque", b.torques[i].length()), ("speed", b.velocities[i].length())];
+            for (quantity, value) in checks {
+                if !value.is_finite() || (quantity == "speed" && value > EXPLOSION_SPEED) {
+                    return Err(EngineError::Unstable { quantity, body: b.ids[i], value, time: self.time });
+                }
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,37 @@
+//! A simulation: a [`World`] plus what drives it over time. The breakage model hooks in here
+//! (it inspects loading energies after each step and replaces bodies that break).
+use crate::dynamics::{EngineError, World};
+
+/// A running simulation.
+pub struct Simulation {
+    /// The bodies, walls and contacts.
+    pub world: World,
+}
+
+impl Simulation {
+    /// Wrap a world.
+    pub fn new(world: World) -> Self {
+        Simulation { world }
+    }
+
+    /// Advance `n` steps.
+    pub fn step(&mut self, n: usize) -> Result<(), EngineError> {
+        for _ in 0..n {
+            self.world.step_once()?;
+        }
+        Ok(())
+    }
+
+    /// Advance by `duration` seconds: ceil(duration / dt) steps (the time step may change when
+    /// bodies are added, so it is re-read after every step).
+    pub fn run(&mut self, duration: f64) -> Result<(), EngineError> {
+        if !(duration >= 0.0 && duration.is_finite()) {
+            return Err(EngineError::InvalidInput { name: "duration", value: duration.to_string(), allowed: ">= 0 and finite" });
+        }
+        let end = self.world.time() + duration;
+        while self.world.time() < end * (1.0 - 1e-12) {
+            self.world.step_once()?;
+        }
+        Ok(())
+    }
+}
