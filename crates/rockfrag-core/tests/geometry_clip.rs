@@ -79,3 +79,51 @@ fn repeated_cuts_lose_nothing() {
     }
     assert!(close(p.volume() + removed, root.volume(), 1e-12));
 }
+
+#[test]
+fn near_degenerate_cuts_stay_exact_and_closed() {
+    let mut rng = TestRng(17);
+    for round in 0..300 {
+        let p = rng.hull(20);
+        let v = p.vertices();
+        let (n, d) = match round % 5 {
+            // through a vertex exactly
+            0 => {
+                let n = rng.vec_in(-1.0, 1.0);
+                (n, n.dot(v[round % v.len()]))
+            }
+            // through two vertices (an edge or a diagonal)
+            1 => {
+                let (a, b) = (v[0], v[1 + round % (v.len() - 1)]);
+                let n = (b - a).cross(rng.vec_in(-1.0, 1.0));
+                (n, n.dot(a))
+            }
+            // parallel to a face, a hair inside or outside it
+            2 => {
+                let k = round % p.faces().len();
+                let hair = [1e-15, -1e-15, 1e-12, -1e-12, 1e-9][round / 5 % 5];
+                (p.face_normals()[k], p.face_offsets()[k] + hair)
+            }
+            // a hair away from a vertex
+            3 => {
+                let n = rng.vec_in(-1.0, 1.0).normalize();
+                (n, n.dot(v[round % v.len()]) + [1e-14, -1e-14, 1e-11][round / 5 % 3])
+            }
+            // through three vertices (a face plane or an inner triangle)
+            _ => {
+                let (a, b, c) = (v[0], v[1 + round % (v.len() - 2)], v[v.len() - 1 - round % 3]);
+                let n = (b - a).cross(c - a);
+                (n, n.dot(a))
+            }
+        };
+        if n.length() == 0.0 {
+            continue; // three picks hit the same vertex: no plane
+        }
+        let parts: Vec<ConvexPolyhedron> = [p.clip(n, d), p.clip(-n, -d)].into_iter().flatten().collect();
+        let total: f64 = parts.iter().map(ConvexPolyhedron::volume).sum();
+        assert!(close(total, p.volume(), 1e-12), "round {round}: {total} vs {}", p.volume());
+        for part in &parts {
+            assert_valid(part, 1e-10);
+        }
+    }
+}

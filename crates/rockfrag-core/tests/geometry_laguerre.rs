@@ -177,3 +177,37 @@ fn bad_inputs_are_errors() {
     let e = laguerre_cells(&c, &[Vec3::new(f64::INFINITY, 0.0, 0.0)], &[0.0]).unwrap_err();
     assert!(e.to_string().contains("point 0"), "{e}");
 }
+
+#[test]
+fn fragments_of_fragments_and_lattice_ties() {
+    use rockfrag_core::geometry::{random_rock, RockParams};
+    use rockfrag_core::math::Rot3;
+    let mut rng = TestRng(21);
+    let rock = random_rock(1.0, 4, &RockParams::default()).unwrap();
+    let r = rock.bounding_radius();
+    let pts: Vec<Vec3> = (0..50).map(|_| rng.vec_in(-r, r) * 0.8).collect();
+    let cells = laguerre_cells(&rock, &pts, &[0.0; 50]).unwrap();
+    let mut total = 0.0;
+    for cell in cells.iter().flatten() {
+        let c = cell.centroid();
+        let s = cell.bounding_radius();
+        let sub: Vec<Vec3> = (0..10).map(|_| c + rng.vec_in(-s, s) * 0.7).collect();
+        let w: Vec<f64> = (0..10).map(|_| rng.range(0.0, 0.05 * s * s)).collect();
+        let parts = laguerre_cells(cell, &sub, &w).unwrap();
+        check_tessellation(cell, &sub, &w, &parts, &mut rng);
+        total += total_volume(&parts);
+    }
+    assert!(close(total, rock.volume(), 1e-11), "{total} vs {}", rock.volume());
+    // A 6×6×6 lattice in a rotated cube: every Voronoi vertex is shared by 8 cells.
+    let q = Rot3::from_axis_angle(Vec3::new(1.0, 1.0, 0.3).normalize(), 0.9);
+    let t = Vec3::new(3.0, -2.0, 1.0);
+    let cube = cuboid(1.0, 1.0, 1.0).transformed(q, t);
+    let lattice: Vec<Vec3> = (0..216)
+        .map(|k| q * ((Vec3::new((k % 6) as f64, ((k / 6) % 6) as f64, (k / 36) as f64) + Vec3::splat(0.5)) / 6.0) + t)
+        .collect();
+    let cells = laguerre_cells(&cube, &lattice, &[0.0; 216]).unwrap();
+    for c in &cells {
+        assert!(close(c.as_ref().unwrap().volume(), 1.0 / 216.0, 1e-11));
+    }
+    check_tessellation(&cube, &lattice, &[0.0; 216], &cells, &mut rng);
+}

@@ -41,7 +41,18 @@ fn mat3_array(py: Python<'_>, m: Mat3) -> Bound<'_, PyArray2<f64>> {
     Array2::from_shape_fn((3, 3), |(i, k)| m.col(k)[i]).into_pyarray(py)
 }
 
-/// A closed convex polyhedron (see `rockfrag.geometry.ConvexPolyhedron`).
+/// A closed convex polyhedron (SI units: m, m³; inertia about the centroid at unit density, m⁵).
+///
+/// Build with ``ConvexPolyhedron.from_points(points)`` (convex hull of an (n, 3) array), or get
+/// one from ``rockfrag.geometry.random_rock`` / ``laguerre_cells``. Properties: ``vertices``
+/// (n, 3), ``faces`` (index arrays, counter-clockwise seen from outside), ``face_normals``
+/// (outward unit), ``face_offsets`` (face k: normal·x = offset), ``edges`` (m, 2), ``volume``,
+/// ``centroid``, ``inertia`` (3×3), ``principal_inertia`` ((3,) ascending moments, (3, 3) axes as
+/// columns, right-handed), ``surface_area``, ``size`` (volume-equivalent sphere diameter),
+/// ``bounding_radius`` (largest vertex distance from the centroid), ``sphericity`` (Wadell,
+/// π^(1/3) (6V)^(2/3) / A). Methods: ``clip(normal, offset)`` -> the part with normal·x ≤ offset
+/// or None; ``transformed(quaternion_wxyz, translation)``; ``translated(t)``; ``scaled(f)``.
+/// Immutable; picklable.
 #[pyclass(name = "ConvexPolyhedron", module = "rockfrag._core", frozen)]
 #[derive(Clone)]
 pub struct PyConvexPolyhedron {

@@ -67,3 +67,30 @@ pub(crate) fn simplify(mut poly: ConvexPolyhedron, max_vertices: usize) -> Resul
     }
     Ok(poly)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::fibonacci_sphere;
+
+    #[test]
+    fn least_loss_removal_keeps_nearly_the_best_volume() {
+        let fine = ConvexPolyhedron::from_points(&fibonacci_sphere(1000)).unwrap();
+        let simple = simplify(fine.clone(), 60).unwrap();
+        assert_eq!(simple.vertices().len(), 60);
+        // Reference: 60 near-uniform points, close to the largest 60-vertex inscribed hull.
+        let even = ConvexPolyhedron::from_points(&fibonacci_sphere(60)).unwrap();
+        let (ratio, reference) = (simple.volume() / fine.volume(), even.volume() / fine.volume());
+        assert!(ratio > reference - 0.02, "kept {ratio:.4} of the volume, evenly spread points keep {reference:.4}");
+        // Removing every other vertex instead loses far more on an elongated shape.
+        let stretched = fine.transformed(Default::default(), Vec3::ZERO);
+        let pts: Vec<Vec3> = stretched.vertices().iter().map(|v| *v * Vec3::new(3.0, 1.0, 0.5)).collect();
+        let long = ConvexPolyhedron::from_points(&pts).unwrap();
+        let kept = simplify(long.clone(), 60).unwrap();
+        let naive: Vec<Vec3> = pts.iter().step_by(pts.len() / 60 + 1).copied().collect();
+        let naive = ConvexPolyhedron::from_points(&naive).unwrap();
+        assert!(naive.vertices().len() <= 60);
+        assert!(kept.volume() > naive.volume(), "{} vs {}", kept.volume(), naive.volume());
+
+    }
+}
