@@ -568,6 +568,11 @@ impl World {
         self.timings
     }
 
+    /// Number of candidate pairs (body-body + body-wall) in the broad-phase list.
+    pub fn candidate_pair_count(&self) -> usize {
+        self.pairs.len() + self.wall_pairs.len()
+    }
+
     /// Zero the timings.
     pub fn reset_timings(&mut self) {
         self.timings = StepTimings::default();

@@ -1,0 +1,51 @@
+//! Validation 2: a box on an incline (gravity tilted by θ) sticks for tan θ < μ and slides
+//! with a = g (sin θ − μ cos θ) above.
+mod engine_common;
+use engine_common::*;
+use rockfrag_core::dynamics::TimeStep;
+use rockfrag_core::math::Vec3;
+
+const G: f64 = 9.81;
+const MU: f64 = 0.59;
+
+/// Down-slope displacement at 0.1 s and 0.3 s of a 0.4 × 0.4 × 0.2 box, and its acceleration in between.
+fn slide(theta_deg: f64) -> (f64, f64, f64) {
+    let theta = theta_deg.to_radians();
+    let mut w = awake_world(Vec3::new(G * theta.sin(), 0.0, -G * theta.cos()));
+    let m = w.add_material(material(0.38, MU, 0.01)).unwrap();
+    w.add_plane(Vec3::ZERO, Vec3::Z, m);
+    // Start at the static overlap of the loading line, F = m g cos θ.
+    let shape = cuboid(0.4, 0.4, 0.2);
+    let mass = 2930.0 * 0.032;
+    let k = 0.5 * 0.01 * 52e9 * (6.0 * 0.032 / std::f64::consts::PI).cbrt();
+    // A flat face of four vertices: δ = 4^(1/8) d and F = K_nl δ 4^(1/8) (smooth maximum).
+    let overlap = mass * G * theta.cos() / (k * 2f64.sqrt());
+    w.add_body(body(shape, m, Vec3::new(0.0, 0.0, 0.1 - overlap), Vec3::ZERO)).unwrap();
+    w.set_time_step(TimeStep::Auto { safety: 0.15 }).unwrap();
+    let steps = |t: f64| (t / w.dt()).round() as usize;
+    let (n1, n2) = (steps(0.1), steps(0.3));
+    w.step(n1).unwrap();
+    let (x1, v1, t1) = (w.positions()[0].x, w.velocities()[0].x, w.time());
+    w.step(n2 - n1).unwrap();
+    let (x2, v2, t2) = (w.positions()[0].x, w.velocities()[0].x, w.time());
+    // Acceleration from the velocity change after the start-up transient.
+    (x1, x2, (v2 - v1) / (t2 - t1))
+}
+
+#[test]
+fn sticks_below_and_slides_above_atan_mu() {
+    let critical = MU.atan().to_degrees();
+    for theta in [critical - 1.0, critical + 1.0, 40.0, 50.0] {
+        let (x1, x2, a) = slide(theta);
+        let expected = G * (theta.to_radians().sin() - MU * theta.to_radians().cos());
+        println!("θ = {theta:.2}° (atan μ = {critical:.2}°): displacement at 0.1 s {x1:.3e} m, at 0.3 s {x2:.3e} m, a = {a:.4} m/s², g(sin θ − μ cos θ) = {expected:.4}");
+        if theta < critical {
+            // After the start-up transient of the tangential spring (from zero to m g sin θ) it must not move.
+            assert!((x2 - x1).abs() < 1e-5, "must stick at {theta}°: moved {} m between 0.1 and 0.3 s", x2 - x1);
+        } else {
+            assert!(x2 > 1e-3, "must slide at {theta}°");
+            assert!((a / expected - 1.0).abs() < 0.02, "a = {a} vs {expected}");
+        }
+    }
+}
+
