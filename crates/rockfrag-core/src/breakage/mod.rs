@@ -6,14 +6,17 @@
 //! - [`progeny`]: the cumulative passing curve of the progeny (monotone cubic in log size).
 //! - [`pchip`]: the monotone piecewise-cubic interpolant it uses.
 //! - [`targets`]: fragment target sizes drawn from the progeny curve.
+//! - [`fragmenter`]: the Laguerre tessellation of a parent into fragments.
 //! - [`damage`]: the per-body damage state machine (E_cum with the loading-peak rule, strength U).
 pub mod damage;
 pub mod formulas;
+pub mod fragmenter;
 pub mod pchip;
 pub mod progeny;
 pub mod targets;
 
 pub use damage::Damage;
+pub use fragmenter::{fragment, FinesPolicy, Fragment, Fragmentation};
 pub use formulas::{breakage_probability, minimum_energy, t10, tn};
 pub use progeny::ProgenyCurve;
 pub use targets::target_sizes;

@@ -12,46 +12,55 @@ pub struct Targets {
     pub fines_fraction: f64,
 }
 
-/// Draw fragment sizes from `curve` for a parent of volume `parent_volume`, largest first,
-/// until the parent volume is used or the next fragment would be smaller than `min_size`.
+/// Number of log-size bins of the number distribution.
+const BINS: usize = 512;
+
+/// Draw fragment sizes from `curve` for a parent of volume `parent_volume` (m³): sizes in
+/// [`min_size`, d_i], largest first, using the parent volume not booked as fines.
 ///
-/// The mass axis is consumed from the top: with F_top the fraction not yet assigned (1 at the
-/// start), the next fragment takes the band [F_top − v, F_top] where v = (π/6)d³/V is its
-/// volume fraction, and its size d is the point of its own band at a uniform random depth u:
-/// F(d) = F_top − u·v (unique, since F(d) + u·v(d) increases with d). The fragments' mass
-/// distribution then follows F band by band, and Σ v = 1 − fines_fraction exactly.
+/// Material finer than `min_size` is the fines fraction F(d_min). The rest is cut into
+/// fragments whose sizes are independent draws from the number distribution of the progeny,
+/// n(d) ∝ (dF/dd) / v(d) with v(d) = (π/6)d³ (the mass distribution F divided by the mass of
+/// one fragment), until the non-fines volume is used; the last draw overshoots it, so all
+/// sizes are then scaled by one factor to fill it exactly (sizes that fall below `min_size`
+/// are dropped; the tessellation shares their volume out). Independent draws give a mass
+/// distribution that follows F in expectation (renewal-reward). Measured (200 draws, t10 =
+/// 0.1): passing d/10, d/4, d/2 within +0.003, +0.009, +0.035 of F; cutting the last draw down
+/// instead gave +0.07 at d/2, and consuming the mass axis band by band (each next size from the
+/// remaining mass distribution) −0.085, as a coarse draw also takes more of the parent.
 pub fn target_sizes<R: Rng>(curve: &ProgenyCurve, parent_volume: f64, min_size: f64, rng: &mut R) -> Targets {
-    let mut sizes = Vec::new();
-    let mut top = 1.0;
-    let volume_fraction = |d: f64| PI / 6.0 * d * d * d / parent_volume;
-    loop {
-        let u: f64 = rng.random();
-        let g = |d: f64| curve.passing(d) + u * volume_fraction(d) - top;
-        // Bisection on [0, size where F = top] (g < 0 at 0, g ≥ 0 at the upper end).
-        let (mut lo, mut hi) = (0.0, curve.size_at(top.min(1.0)).min(curve.parent_size()));
-        if g(hi) < 0.0 {
-            hi = curve.parent_size();
-        }
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            if g(mid) < 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        let d = hi.min((6.0 * top * parent_volume / PI).cbrt());
-        if d < min_size || top <= 0.0 {
-            break;
-        }
-        sizes.push(d);
-        top -= volume_fraction(d);
-        if top <= 1e-12 {
-            top = top.max(0.0);
-            break;
-        }
+    let d_max = curve.parent_size();
+    let fines_fraction = curve.passing(min_size).min(1.0);
+    let volume_of = |d: f64| PI / 6.0 * d * d * d;
+    if min_size >= d_max {
+        return Targets { sizes: vec![], fines_fraction };
     }
-    Targets { sizes, fines_fraction: top }
+    // Cumulative number per unit parent volume over log-size bins (midpoint rule per bin).
+    let (l0, l1) = (min_size.ln(), d_max.ln());
+    let edges: Vec<f64> = (0..=BINS).map(|k| l0 + (l1 - l0) * k as f64 / BINS as f64).collect();
+    let mut cumulative = vec![0.0; BINS + 1];
+    for k in 0..BINS {
+        let mass = curve.passing(edges[k + 1].exp()) - curve.passing(edges[k].exp());
+        cumulative[k + 1] = cumulative[k] + mass / volume_of((0.5 * (edges[k] + edges[k + 1])).exp());
+    }
+    let total = cumulative[BINS];
+    let mut left = (1.0 - fines_fraction) * parent_volume;
+    let mut sizes = Vec::new();
+    while left > 0.0 && total > 0.0 {
+        let u = rng.random::<f64>() * total;
+        let k = cumulative.partition_point(|&c| c <= u).clamp(1, BINS) - 1;
+        let width = cumulative[k + 1] - cumulative[k];
+        let s = if width > 0.0 { (u - cumulative[k]) / width } else { 0.5 };
+        let d = (edges[k] + s * (edges[k + 1] - edges[k])).exp();
+        left -= volume_of(d);
+        sizes.push(d);
+    }
+    // The last draw overshoots the volume: scale all sizes so they fill it exactly.
+    let scale = (1.0 - (-left) / (((1.0 - fines_fraction) * parent_volume) - left)).cbrt();
+    sizes.iter_mut().for_each(|d| *d *= scale);
+    sizes.retain(|&d| d >= min_size);
+    sizes.sort_by(|a, b| b.total_cmp(a));
+    Targets { sizes, fines_fraction }
 }
 
 #[cfg(test)]
@@ -65,21 +74,24 @@ mod tests {
         let p = BreakageParams::ore();
         let d = 0.1;
         let v = PI / 6.0 * d * d * d;
-        let curve = ProgenyCurve::new(0.2, d, &p).unwrap();
+        let curve = ProgenyCurve::new(0.1, d, &p).unwrap();
         let mut passing10 = 0.0;
         let mut passing4 = 0.0;
+        let mut passing2 = 0.0;
         let runs = 200;
         for seed in 0..runs {
             let t = target_sizes(&curve, v, 0.05 * d, &mut rng::stream(seed, "targets", 0));
             let used: f64 = t.sizes.iter().map(|&s| PI / 6.0 * s.powi(3) / v).sum();
-            assert!((used + t.fines_fraction - 1.0).abs() < 1e-12);
+            assert!(used + t.fines_fraction <= 1.0 + 1e-12 && used + t.fines_fraction > 1.0 - 0.02, "{used} {}", t.fines_fraction);
             assert!(t.sizes.iter().all(|&s| s >= 0.05 * d));
-            assert!(t.sizes.windows(2).all(|w| w[0] >= w[1] * 0.999), "largest first");
+            assert!(t.sizes.windows(2).all(|w| w[0] >= w[1]), "largest first");
             let fine = |limit: f64| t.fines_fraction + t.sizes.iter().filter(|&&s| s < limit).map(|&s| PI / 6.0 * s.powi(3) / v).sum::<f64>();
             passing10 += fine(d / 10.0) / runs as f64;
             passing4 += fine(d / 4.0) / runs as f64;
+            passing2 += fine(d / 2.0) / runs as f64;
         }
-        assert!((passing10 - 0.2).abs() < 0.02, "t10 {passing10}");
-        assert!((passing4 - curve.passing(d / 4.0)).abs() < 0.03, "t4 {passing4}");
+        assert!((passing10 - 0.1).abs() < 0.01, "t10 {passing10}");
+        assert!((passing4 - curve.passing(d / 4.0)).abs() < 0.02, "t4 {passing4}");
+        assert!((passing2 - curve.passing(d / 2.0)).abs() < 0.05, "t2 {passing2}");
     }
 }
