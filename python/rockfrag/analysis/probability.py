@@ -1,0 +1,154 @@
+"""Breakage probability per grid point: counts, binomial errors, Wilson intervals, the probe
+estimator and the fracture delay (spec §5)."""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from rockfrag.analysis.sweep import GRAVITY
+
+
+def _counts(broken, repeats) -> tuple[np.ndarray, np.ndarray]:
+    k = np.asarray(broken, dtype=float)
+    n = np.asarray(repeats, dtype=float)
+    if np.any(n <= 0) or np.any(k < 0) or np.any(k > n):
+        raise ValueError(f"broken = {k!r}, repeats = {n!r}: need 0 <= broken <= repeats, repeats > 0")
+    return k, n
+
+
+def binomial_standard_error(broken, repeats):
+    """Standard error of P = broken/repeats: sqrt(P (1 − P) / n).
+
+    Zero when P is 0 or 1 (use :func:`wilson_interval` there).
+
+    Parameters
+    ----------
+    broken : int or array
+        Number of broken runs k.
+    repeats : int or array
+        Number of runs n > 0.
+
+    Returns
+    -------
+    float or ndarray
+    """
+    k, n = _counts(broken, repeats)
+    p = k / n
+    return np.sqrt(p * (1.0 - p) / n)
+
+
+def wilson_interval(broken, repeats, confidence: float = 0.95):
+    """Wilson score interval for a binomial proportion.
+
+        centre = (p + z²/2n) / (1 + z²/n)
+        half   = z / (1 + z²/n) · sqrt(p (1 − p)/n + z²/4n²)
+
+    with p = k/n and z the two-sided normal quantile (1.95996 for 95 %).
+
+    Parameters
+    ----------
+    broken, repeats : int or array
+        k broken of n runs.
+    confidence : float
+        Two-sided confidence level in (0, 1).
+
+    Returns
+    -------
+    (low, high) : floats or arrays in [0, 1].
+
+    References
+    ----------
+    E. B. Wilson (1927), J. Am. Stat. Assoc. 22, 209–212; R. G. Newcombe (1998), Stat. Med. 17,
+    857–872 (method 3).
+    """
+    if not 0 < confidence < 1:
+        raise ValueError(f"confidence = {confidence!r}: must be between 0 and 1 (exclusive)")
+    k, n = _counts(broken, repeats)
+    z = stats.norm.ppf(0.5 + confidence / 2)
+    p = k / n
+    denom = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z / denom * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return np.clip(centre - half, 0.0, 1.0), np.clip(centre + half, 0.0, 1.0)
+
+
+def probability_sigma(broken, repeats):
+    """Standard error of P used to weight fits: binomial where 0 < P < 1, and the Wilson 68.3 %
+    (one-sigma, z = 1) half-width where P is 0 or 1 (where the binomial error vanishes).
+
+    Returns
+    -------
+    ndarray, > 0 for every point.
+    """
+    k, n = _counts(broken, repeats)
+    se = binomial_standard_error(k, n)
+    low, high = wilson_interval(k, n, confidence=stats.norm.cdf(1) - stats.norm.cdf(-1))
+    return np.where((k == 0) | (k == n), (high - low) / 2, se)
+
+
+def point_table(runs: pd.DataFrame, confidence: float = 0.95) -> pd.DataFrame:
+    """Per grid point: counts, P with its errors, the probe estimator and fracture delays.
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        One row per run with ``point``, ``block_size``, ``drop_height``, ``bed_size`` (m),
+        ``broke`` (bool), and optionally ``p_run`` (the run's breakage probability
+        1 − exp(−S E_cum D/d_ref)), ``t_imp``, ``t_frac`` (s) (``Sweep.runs``).
+    confidence : float
+        Level of the Wilson interval.
+
+    Returns
+    -------
+    pandas.DataFrame, one row per point, sorted by block size then height:
+    ``point, block_size, drop_height, bed_size`` (m), ``size_ratio`` D* = D/d,
+    ``impact_velocity`` v_imp = sqrt(2 g h) (m/s), ``velocity_ratio`` v* = v_imp²/(g D),
+    ``sqrt_velocity_ratio`` sqrt(v*), ``repeats, broken, probability`` (P = broken/repeats),
+    ``probability_se`` (binomial), ``wilson_low, wilson_high``, ``p_run_mean, p_run_se,
+    p_run_n`` (mean of the recorded per-run probabilities, its standard error and count),
+    ``delay_n, delay_mean, delay_std, delay_median, delay_min, delay_max`` (fracture delay
+    t_frac − t_imp of the broken runs, s).
+    """
+    rows = []
+    for point, g in runs.groupby("point", sort=True):
+        n = len(g)
+        k = int(g["broke"].sum())
+        D, h, d = (float(g[c].iloc[0]) for c in ("block_size", "drop_height", "bed_size"))
+        v = np.sqrt(2 * GRAVITY * h)
+        lo, hi = wilson_interval(k, n, confidence)
+        p_run = g["p_run"].dropna().to_numpy(float) if "p_run" in g else np.array([])
+        delay = fracture_delay_table(g)["delay"].to_numpy(float)
+        rows.append({
+            "point": int(point), "block_size": D, "drop_height": h, "bed_size": d,
+            "size_ratio": D / d, "impact_velocity": v, "velocity_ratio": v * v / (GRAVITY * D),
+            "sqrt_velocity_ratio": np.sqrt(2 * h / D), "repeats": n, "broken": k,
+            "probability": k / n, "probability_se": float(binomial_standard_error(k, n)),
+            "wilson_low": float(lo), "wilson_high": float(hi),
+            "p_run_mean": p_run.mean() if p_run.size else np.nan,
+            "p_run_se": p_run.std(ddof=1) / np.sqrt(p_run.size) if p_run.size > 1 else np.nan,
+            "p_run_n": int(p_run.size),
+            **_delay_stats(delay),
+        })
+    return pd.DataFrame(rows).sort_values(["block_size", "drop_height"]).reset_index(drop=True)
+
+
+def fracture_delay_table(runs: pd.DataFrame) -> pd.DataFrame:
+    """Per broken run that recorded both times: its keys, t_imp, t_frac and the fracture delay
+    ``delay`` = t_frac − t_imp (s)."""
+    keys = [c for c in ("run_id", "point", "block_size", "drop_height", "bed_size") if c in runs]
+    if not {"t_imp", "t_frac"} <= set(runs.columns):
+        return pd.DataFrame(columns=[*keys, "t_imp", "t_frac", "delay"])
+    broken = runs[runs["broke"].astype(bool)]
+    table = broken[[*keys, "t_imp", "t_frac"]].astype({"t_imp": float, "t_frac": float})
+    table["delay"] = table["t_frac"] - table["t_imp"]
+    return table[np.isfinite(table["delay"])].reset_index(drop=True)
+
+
+def _delay_stats(delay: np.ndarray) -> dict:
+    if delay.size == 0:
+        return {"delay_n": 0, **{f"delay_{s}": np.nan for s in ("mean", "std", "median", "min", "max")}}
+    return {"delay_n": int(delay.size), "delay_mean": delay.mean(),
+            "delay_std": delay.std(ddof=1) if delay.size > 1 else np.nan,
+            "delay_median": float(np.median(delay)), "delay_min": delay.min(),
+            "delay_max": delay.max()}
