@@ -47,11 +47,13 @@ def _contacts(rng, t, n=40):
                          "tangential_force": rng.exponential(1e3, n)})
 
 
-def make_sweep(root, seed=3):
-    """Write a sweep (2 block sizes x 3 heights x 8 repeats, bed size not swept) to ``root``."""
+def make_sweep(root, seed=3, blocks=BLOCKS, heights=HEIGHTS, k=0.1):
+    """Write a sweep (block sizes x heights x 8 repeats, bed size not swept, broken with the
+    model's probability for ``k``; one broken run has contact snapshots) to ``root``."""
     rng = np.random.default_rng(seed)
-    points = [{"block.size": D, "drop.height": h} for D in BLOCKS for h in HEIGHTS]
-    sweep_file = {"block": {"size": BLOCKS}, "drop": {"height": HEIGHTS},
+    root.mkdir(parents=True, exist_ok=True)
+    points = [{"block.size": D, "drop.height": h} for D in blocks for h in heights]
+    sweep_file = {"block": {"size": blocks}, "drop": {"height": heights},
                   "bed": {"particle_size": BED}, "sweep": {"seed": seed, "repeats": REPEATS}}
     (root / "sweep.json").write_text(json.dumps({
         "sweep_file": sweep_file, "seed": seed, "repeats": REPEATS,
@@ -61,7 +63,7 @@ def make_sweep(root, seed=3):
     snapshot_written = False
     for i, pt in enumerate(points):
         D, h = pt["block.size"], pt["drop.height"]
-        p = model.breakage_probability(h, D, BED)
+        p = model.breakage_probability(h, D, BED, k)
         for r in range(REPEATS):
             run_id = f"p{i}-r{r}"
             run_dir = root / "runs" / run_id
@@ -72,8 +74,9 @@ def make_sweep(root, seed=3):
             frags = _fragments(rng, D, broke)
             frags.to_parquet(run_dir / "fragments.parquet", index=False)
             if broke and not snapshot_written:
-                for k in range(3):
-                    _contacts(rng, 1e-3 * k).to_parquet(run_dir / f"contacts_{k}.parquet", index=False)
+                for snap in range(3):
+                    _contacts(rng, 1e-3 * snap).to_parquet(run_dir / f"contacts_{snap}.parquet",
+                                                           index=False)
                 snapshot_written = True
             outcome = {"broke": broke, "t_imp": t_imp, "t_frac": t_frac, "e_cum_final": 500.0,
                        "e_cum_peak": 500.0, "p_run": float(np.clip(p + rng.normal(0, 0.05), 0, 1)),
@@ -181,6 +184,7 @@ def test_report_is_self_contained(analysed):
     import rockfrag
     assert f"rockfrag {rockfrag.__version__}" in text
     assert "sweep_file" in text and "all mass at the cutoff" in text
+    assert "volume equivalent diameter" in text
 
 
 def test_fractal_ultimate_setting(sweep_dir, tmp_path):
@@ -196,3 +200,22 @@ def test_missing_sweep_dir_message(tmp_path, capsys):
     (tmp_path / "empty").mkdir()
     assert main(["analyze", str(tmp_path / "empty")]) == 2
     assert "runs.parquet: missing" in capsys.readouterr().err
+
+
+def test_single_point_sweep(tmp_path):
+    make_sweep(tmp_path / "one", blocks=[1.0], heights=[25.0])
+    res = analyze_sweep(tmp_path / "one", tmp_path / "out", AnalysisSettings(n_bootstrap=20))
+    assert res.fit.n_points == 1 and res.fit.ci_low < res.fit.k < res.fit.ci_high
+    assert (tmp_path / "out" / "report.html").is_file()
+
+
+def test_sweep_where_nothing_broke(tmp_path, capsys):
+    make_sweep(tmp_path / "none", blocks=[1.0], heights=[1.0, 2.0], k=1e-9)
+    code = main(["analyze", str(tmp_path / "none"), "--out", str(tmp_path / "out"),
+                 "--bootstrap", "0"])
+    out, err = capsys.readouterr()
+    assert code == 0
+    assert "no k.json written" in err and "no force-chain picture" in err
+    assert not (tmp_path / "out" / "k.json").exists()
+    assert (tmp_path / "out" / "figures" / "size_distributions.png").is_file()
+    assert not (tmp_path / "out" / "figures" / "force_chains.png").exists()

@@ -70,7 +70,9 @@ def test_points_with_p_zero_and_one_are_fitted():
 
 
 def test_bad_fit_inputs():
-    with pytest.raises(ValueError, match="at least 2 grid points"):
-        fit_slope([1.0], [1.0], [1], [2])
+    with pytest.raises(ValueError, match="at least 1 grid point"):
+        fit_slope([], [], [], [])
+    with pytest.raises(ValueError, match="finite and > 0"):
+        fit_slope([0.0, 1.0], [1.0, 1.0], [1, 1], [2, 2])
     with pytest.raises(ValueError, match="one length"):
         fit_slope([1.0, 2.0], [1.0], [1, 1], [2, 2])

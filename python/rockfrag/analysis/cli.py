@@ -1,7 +1,6 @@
 """``rockfrag analyze SWEEP_DIR [--out DIR]``: tables, figures, k.json and report.html."""
 from __future__ import annotations
 
-import argparse
 import sys
 import warnings
 from pathlib import Path
@@ -57,6 +56,9 @@ def _cmd_analyze(args) -> int:
             if fit.n_bootstrap else "")
     print(f"k = {fit.k:.4f} ± {fit.k_se:.4f}, 95 % CI [{fit.ci_low:.4f}, {fit.ci_high:.4f}]{boot}, "
           f"R² = {fit.r_squared:.3f} ({fit.n_points} points)")
+    k_file = result.out_dir / "k.json"
     print(f"wrote {len(result.files)} files to {result.out_dir}; report: "
-          f"{result.out_dir / 'report.html'}; k file: {result.out_dir / 'k.json'}")
+          f"{result.out_dir / 'report.html'}"
+          + (f"; k file: {k_file} (rockfrag model ... --k-file {k_file})"
+             if k_file in result.files else ""))
     return 0

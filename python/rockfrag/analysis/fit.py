@@ -33,11 +33,13 @@ class SlopeFit:
     k_se : float
         Its standard error from the covariance (J^T J)^-1 of the weighted fit.
     ci_low, ci_high : float
-        Confidence interval of k from the covariance (Student t, n − 1 dof).
+        Confidence interval of k from the covariance (Student t, n − 1 dof; normal for a
+        single point).
     confidence : float
         Level of the intervals.
     r_squared : float
-        1 − Σ(P* − P*_fit)² / Σ(P* − mean P*)², unweighted, over all points.
+        1 − Σ(P* − P*_fit)² / Σ(P* − mean P*)², unweighted, over all points (NaN when all P*
+        are equal, e.g. a single point).
     chi2 : float
         Σ((P* − P*_fit)/σ*)².
     dof : int
@@ -156,14 +158,14 @@ def fit_slope(sqrt_velocity_ratio, size_ratio, broken, repeats, confidence: floa
     if not (x.shape == Dstar.shape == k_b.shape == n.shape) or x.ndim != 1:
         raise ValueError("sqrt_velocity_ratio, size_ratio, broken, repeats: need 1-d arrays of "
                          f"one length (got shapes {x.shape}, {Dstar.shape}, {k_b.shape}, {n.shape})")
-    if x.size < 2:
-        raise ValueError(f"need at least 2 grid points to fit k (got {x.size})")
+    if x.size < 1:
+        raise ValueError("need at least 1 grid point to fit k (got none)")
     if np.any(~np.isfinite(x) | (x <= 0)) or np.any(~np.isfinite(Dstar) | (Dstar <= 0)):
         raise ValueError("sqrt_velocity_ratio and size_ratio must be finite and > 0")
     y, sigma0, cap = _normalised(k_b, n, Dstar)
     k, k_se, sigma = _reweighted_slope(x, y, cap, sigma0, n)
     dof = x.size - 1
-    t = stats.t.ppf(0.5 + confidence / 2, dof)
+    t = stats.t.ppf(0.5 + confidence / 2, dof) if dof > 0 else stats.norm.ppf(0.5 + confidence / 2)
     y_fit = np.minimum(k * x, cap)
     ss_tot = np.sum((y - y.mean()) ** 2)
     r2 = 1.0 - np.sum((y - y_fit) ** 2) / ss_tot if ss_tot > 0 else np.nan

@@ -217,12 +217,16 @@ def analyze_sweep(sweep_dir, out_dir=None, settings: AnalysisSettings | None = N
     files: list[Path] = []
     for stem, table in tables.items():
         files += _write_table(table, tables_dir, stem)
-    files.append(write_k_file(out / "k.json", fit.k, ci95=[fit.ci_low, fit.ci_high],
-                              ci95_bootstrap=[fit.bootstrap_low, fit.bootstrap_high],
-                              r_squared=fit.r_squared, n_points=fit.n_points,
-                              method="Levenberg-Marquardt, P* = k sqrt(v*), binomial weights",
-                              sweep=str(sweep.path.resolve()),
-                              rockfrag_version=rockfrag.__version__))
+    if fit.k > 0:
+        files.append(write_k_file(out / "k.json", fit.k, ci95=[fit.ci_low, fit.ci_high],
+                                  ci95_bootstrap=[fit.bootstrap_low, fit.bootstrap_high],
+                                  r_squared=fit.r_squared, n_points=fit.n_points,
+                                  method="Levenberg-Marquardt, P* = k sqrt(v*), binomial weights",
+                                  sweep=str(sweep.path.resolve()),
+                                  rockfrag_version=rockfrag.__version__))
+    else:
+        notes.append(f"fitted k = {fit.k:g} (no run broke?): no k.json written")
+        (out / "k.json").unlink(missing_ok=True)
 
     figs = [("probability_vs_velocity", "P against v* for each D*",
              figures.probability_vs_velocity_figure(points)),

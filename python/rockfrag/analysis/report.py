@@ -86,6 +86,8 @@ def write_report(path, *, sweep, tables: dict, fit: SlopeFit, figures: list, set
     now = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC")
     pct = f"{100 * fit.confidence:g} %"
     grid = tables["grading"]
+    versions, measures = _run_fields(sweep)
+    measure = ", ".join(sorted(measures)).replace("_", " ") or "not recorded"
     parts = [
         "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
         f"<title>rockfrag sweep analysis: {html.escape(sweep.path.name)}</title>",
@@ -116,9 +118,10 @@ def write_report(path, *, sweep, tables: dict, fit: SlopeFit, figures: list, set
         f"<tr><th>χ² / dof</th><td>{fit.chi2:.3g} / {fit.dof}</td></tr>",
         f"<tr><th>grid points</th><td>{fit.n_points}</td></tr>",
         "</tbody></table>",
-        "<p>The fitted k is in <code>k.json</code>: "
-        "<code>rockfrag model probability --height H --block D --bed d --k-file k.json</code> "
-        f"(or <code>--k {fit.k:.5f}</code>). The study's value is k = 0.1.</p>",
+        ("<p>The fitted k is in <code>k.json</code>: <code>rockfrag model probability --height H "
+         f"--block D --bed d --k-file k.json</code> (or <code>--k {fit.k:.5f}</code>). "
+         if fit.k > 0 else "<p>No k.json: the fitted k is not positive. ")
+        + "The study's value is k = 0.1.</p>",
         "<h3>Residuals</h3>",
         _table(tables["residuals"], ["point", "block_size", "drop_height", "size_ratio",
                                      "sqrt_velocity_ratio", "normalised_probability",
@@ -142,8 +145,8 @@ def write_report(path, *, sweep, tables: dict, fit: SlopeFit, figures: list, set
         '<h2 id="sizes">Fragment size distributions</h2>',
         "<p>Mass-weighted cumulative passing of the broken runs, averaged with equal weight per "
         "run on a grid of s/D, interpolated linearly in log size; d<sub>x</sub> by log "
-        "interpolation, Cu = d60/d10. Size: volume-equivalent diameter. Groups: one grid "
-        "point, one height (pooled over block sizes; only relative sizes), one block size "
+        f"interpolation, Cu = d60/d10. Size measure (result.json): {html.escape(measure)}. "
+        "Groups: one grid point, one height (pooled over block sizes; only relative sizes), one block size "
         "(pooled over heights).</p>",
         _table(grid) if len(grid) else "<p>No broken runs.</p>",
         '<h2 id="breakage">Relative breakage</h2>',
@@ -161,7 +164,7 @@ def write_report(path, *, sweep, tables: dict, fit: SlopeFit, figures: list, set
             "sweep directory": sweep.path.resolve(),
             "sweep seed": meta.get("seed", meta.get("sweep_seed", "–")),
             "rockfrag (analysis)": rockfrag.__version__,
-            "rockfrag (runs)": ", ".join(sorted(_run_versions(sweep))) or "–",
+            "rockfrag (runs)": ", ".join(sorted(versions)) or "–",
             "python / numpy / scipy / pandas / matplotlib":
                 f"{platform.python_version()} / {np.__version__} / {scipy.__version__} / "
                 f"{pd.__version__} / {matplotlib.__version__}",
@@ -177,12 +180,14 @@ def write_report(path, *, sweep, tables: dict, fit: SlopeFit, figures: list, set
     return path
 
 
-def _run_versions(sweep) -> set[str]:
-    """rockfrag versions recorded in the runs' result.json (the first 50 runs)."""
-    found = set()
+def _run_fields(sweep) -> tuple[set[str], set[str]]:
+    """rockfrag versions and size measures recorded in the runs' result.json (first 50 runs)."""
+    versions, measures = set(), set()
     for run_dir in sweep.runs["run_dir"][:50]:
         try:
-            found.add(str(json.loads((run_dir / "result.json").read_text())["rockfrag_version"]))
-        except (OSError, ValueError, KeyError):
+            result = json.loads((run_dir / "result.json").read_text())
+        except (OSError, ValueError):
             continue
-    return found
+        versions.add(str(result.get("rockfrag_version", "?")))
+        measures.add(str(result.get("outcome", {}).get("size_measure", "?")))
+    return versions, measures

@@ -40,10 +40,6 @@ class Sweep:
     runs: pd.DataFrame
     meta: dict = field(default_factory=dict)
 
-    def fragments(self, run: pd.Series) -> pd.DataFrame:
-        """fragments.parquet of one run (a row of :attr:`runs`)."""
-        return pd.read_parquet(run["run_dir"] / "fragments.parquet")
-
 
 def _read_outcome(run_dir: Path) -> dict:
     path = run_dir / "result.json"
