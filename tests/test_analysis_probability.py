@@ -67,6 +67,13 @@ def test_point_table():
     assert p1["delay_n"] == 0 and np.isnan(p1["delay_mean"])  # broke but no t_frac recorded
 
 
+def test_other_swept_keys_are_carried():
+    runs = _runs().assign(**{"contact.stiffness_scale": [0.1] * 3 + [1.0] * 3, "block.size": 1.0})
+    t = point_table(runs)
+    assert list(t["contact.stiffness_scale"]) == [1.0, 0.1]
+    assert "block.size" not in t.columns
+
+
 def test_fracture_delay_table():
     d = fracture_delay_table(_runs())
     assert list(d["run_id"]) == ["r0", "r1"]

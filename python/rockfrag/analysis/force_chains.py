@@ -78,7 +78,7 @@ def force_chain_figure(contacts: pd.DataFrame, plane: str = "xz", max_width: flo
     fig = Figure(figsize=(7.0, 5.5), layout="constrained")
     ax = fig.add_subplot()
     norm = Normalize(0.0, fmax)
-    lines = LineCollection(segs, linewidths=0.3 + max_width * force / fmax, cmap="viridis",
+    lines = LineCollection(segs, linewidths=max_width * force / fmax, cmap="viridis",
                            norm=norm, capstyle="round")
     lines.set_array(force)
     ax.add_collection(lines)

@@ -13,7 +13,7 @@ import rockfrag
 from rockfrag.analysis import figures
 from rockfrag.analysis.fit import SlopeFit, fit_residuals, fit_slope
 from rockfrag.analysis.force_chains import force_chain_figure, strongest_snapshot
-from rockfrag.analysis.probability import fracture_delay_table, point_table
+from rockfrag.analysis.probability import fracture_delay_table, other_swept_keys, point_table
 from rockfrag.analysis.relative_breakage import breakage_potential, relative_breakage
 from rockfrag.analysis.report import write_report
 from rockfrag.analysis.sizes import (characteristic_size, grading_statistics, mean_passing,
@@ -199,6 +199,10 @@ def analyze_sweep(sweep_dir, out_dir=None, settings: AnalysisSettings | None = N
     notes: list[str] = []
 
     points = point_table(sweep.runs, settings.confidence)
+    extra = other_swept_keys(sweep.runs)
+    if extra:
+        notes.append(f"swept besides D, h and d: {', '.join(extra)}; the fit of k and the "
+                     "size distributions pool the points of all their values")
     fit = fit_slope(points["sqrt_velocity_ratio"], points["size_ratio"], points["broken"],
                     points["repeats"], settings.confidence, settings.n_bootstrap, settings.seed)
     residuals = points[[*_KEYS, "size_ratio", "sqrt_velocity_ratio", "repeats", "broken",

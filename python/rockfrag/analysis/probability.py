@@ -108,8 +108,10 @@ def point_table(runs: pd.DataFrame, confidence: float = 0.95) -> pd.DataFrame:
     ``probability_se`` (binomial), ``wilson_low, wilson_high``, ``p_run_mean, p_run_se,
     p_run_n`` (mean of the recorded per-run probabilities, its standard error and count),
     ``delay_n, delay_mean, delay_std, delay_median, delay_min, delay_max`` (fracture delay
-    t_frac − t_imp of the broken runs, s).
+    t_frac − t_imp of the broken runs, s), then any other swept key (a dotted column name other
+    than ``block.size``, ``drop.height``, ``bed.particle_size``) with its value at the point.
     """
+    extra = other_swept_keys(runs)
     rows = []
     for point, g in runs.groupby("point", sort=True):
         n = len(g)
@@ -129,8 +131,15 @@ def point_table(runs: pd.DataFrame, confidence: float = 0.95) -> pd.DataFrame:
             "p_run_se": p_run.std(ddof=1) / np.sqrt(p_run.size) if p_run.size > 1 else np.nan,
             "p_run_n": int(p_run.size),
             **_delay_stats(delay),
+            **{key: g[key].iloc[0] for key in extra},
         })
     return pd.DataFrame(rows).sort_values(["block_size", "drop_height"]).reset_index(drop=True)
+
+
+def other_swept_keys(runs: pd.DataFrame) -> list[str]:
+    """Swept keys of runs.parquet (dotted column names) besides block size, height, bed size."""
+    grid = {"block.size", "drop.height", "bed.particle_size"}
+    return [c for c in runs.columns if "." in c and c not in grid]
 
 
 def fracture_delay_table(runs: pd.DataFrame) -> pd.DataFrame:
