@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from rockfrag.analysis.fit import SlopeFit
 
@@ -42,6 +43,9 @@ def _series_figure(points: pd.DataFrame, by: str, x: str, label, xlabel: str) ->
         ax.errorbar(g[x], g["probability"], yerr=_wilson_bars(g), marker="o", capsize=3,
                     label=label(value))
     ax.set_xscale("log")
+    ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_ylim(-0.03, 1.03)
     ax.set_xlabel(xlabel)
     ax.set_ylabel("breakage probability P (–)")
@@ -50,11 +54,20 @@ def _series_figure(points: pd.DataFrame, by: str, x: str, label, xlabel: str) ->
     return fig
 
 
-def probability_vs_velocity_figure(points: pd.DataFrame) -> Figure:
-    """P against v* = v_imp²/(g D) for each D* = D/d, with Wilson 95 % error bars."""
+def probability_vs_velocity_figure(points: pd.DataFrame, fit: SlopeFit | None = None) -> Figure:
+    """P against v* = v_imp²/(g D) for each D* = D/d, with Wilson 95 % error bars and, given a
+    fit, the model P = min(1, k sqrt(v*) [1 − exp(−D*)]) dashed."""
     fig = _series_figure(points, "size_ratio", "velocity_ratio", lambda v: f"D* = {v:.3g}",
                          "normalised impact velocity v* = v_imp² / (g D) (–)")
-    fig.axes[0].set_title("breakage probability against v* (bars: Wilson 95 %)")
+    ax = fig.axes[0]
+    ax.set_title("breakage probability against v* (bars: Wilson 95 %)"
+                 + (f"\ndashed: the fitted model, k = {fit.k:.4f}" if fit is not None else ""),
+                 fontsize=10)
+    if fit is not None:
+        v = np.geomspace(points["velocity_ratio"].min(), points["velocity_ratio"].max(), 200)
+        for container, Dstar in zip(ax.containers, sorted(points["size_ratio"].unique())):
+            ax.plot(v, np.minimum(1.0, fit.k * np.sqrt(v) * -np.expm1(-Dstar)), ls="--", lw=1,
+                    color=container.lines[0].get_color())
     return fig
 
 

@@ -233,7 +233,7 @@ def analyze_sweep(sweep_dir, out_dir=None, settings: AnalysisSettings | None = N
         (out / "k.json").unlink(missing_ok=True)
 
     figs = [("probability_vs_velocity", "P against v* for each D*",
-             figures.probability_vs_velocity_figure(points)),
+             figures.probability_vs_velocity_figure(points, fit)),
             ("probability_vs_size_ratio", "P against D* for each drop height",
              figures.probability_vs_size_ratio_figure(points)),
             ("normalised_fit", "P* against √v* with the fit",
