@@ -106,3 +106,9 @@ def test_chart_png(capsys, tmp_path):
     code, out, _ = _run(capsys, "chart", "--bed", "0.05", "--blocks", "0.1", "1", "-o", str(png))
     assert code == 0
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_bad_k(capsys):
+    code, _, err = _run(capsys, "probability", "--height", "10", "--block", "1", "--bed", "0.2",
+                        "--k", "0")
+    assert code == 2 and "k = 0: must be a finite number > 0" in err

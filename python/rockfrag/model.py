@@ -71,7 +71,8 @@ def _out(arr: np.ndarray):
     return float(arr) if arr.ndim == 0 else arr
 
 
-def _validate_k(k) -> np.ndarray:
+def check_k(k) -> np.ndarray:
+    """``k`` as a float array; ``ValueError`` naming k unless every element is finite and > 0."""
     return _as_array("k", k, allow_zero=False)
 
 
@@ -100,7 +101,7 @@ def raw_probability(height, block_size, bed_size, k=DEFAULT_K):
     h = _as_array("height", height, unit=" m", allow_zero=True)
     D = _as_array("block_size", block_size, unit=" m", allow_zero=False)
     d = _as_array("bed_size", bed_size, unit=" m", allow_zero=False)
-    kk = _validate_k(k)
+    kk = check_k(k)
     return _out(kk * np.sqrt(2.0 * h / D) * -np.expm1(-D / d))
 
 
@@ -174,7 +175,7 @@ def height_for_probability(probability, block_size, bed_size, k=DEFAULT_K):
     P = _as_array("probability", probability, allow_zero=True, upper=1.0)
     D = _as_array("block_size", block_size, unit=" m", allow_zero=False)
     f = np.asarray(bed_factor(block_size, bed_size))
-    kk = _validate_k(k)
+    kk = check_k(k)
     return _out(0.5 * D * (P / (kk * f)) ** 2)
 
 
@@ -219,7 +220,7 @@ def reachable_probability_range(height, block_size, k=DEFAULT_K):
     """
     h = _as_array("height", height, unit=" m", allow_zero=True)
     D = _as_array("block_size", block_size, unit=" m", allow_zero=False)
-    kk = _validate_k(k)
+    kk = check_k(k)
     return 0.0, _out(np.minimum(1.0, kk * np.sqrt(2.0 * h / D)))
 
 
@@ -259,7 +260,7 @@ def bed_size_for_probability(probability, height, block_size, k=DEFAULT_K):
     P = _as_array("probability", probability, allow_zero=True, upper=1.0)
     h = _as_array("height", height, unit=" m", allow_zero=True)
     D = _as_array("block_size", block_size, unit=" m", allow_zero=False)
-    kk = _validate_k(k)
+    kk = check_k(k)
     scale = kk * np.sqrt(2.0 * h / D)
     with np.errstate(divide="ignore", invalid="ignore"):
         x = P / scale
@@ -285,7 +286,7 @@ def write_k_file(path, k: float, **details) -> Path:
     The file is written to a temporary name and renamed. Read it with :func:`read_k_file`
     or pass it as ``rockfrag model ... --k-file PATH``.
     """
-    k_arr = _validate_k(k)
+    k_arr = check_k(k)
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps({"kind": K_FILE_KIND, "k": float(k_arr), **details}, indent=2))

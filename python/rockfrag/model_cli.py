@@ -60,7 +60,7 @@ def _k_of(args) -> float:
     if args.k_file is not None:
         return model.read_k_file(args.k_file)
     k = model.DEFAULT_K if args.k is None else args.k
-    model._validate_k(k)
+    model.check_k(k)
     return k
 
 
