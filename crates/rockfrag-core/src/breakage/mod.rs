@@ -7,10 +7,12 @@
 //! - [`pchip`]: the monotone piecewise-cubic interpolant it uses.
 //! - [`targets`]: fragment target sizes drawn from the progeny curve.
 //! - [`fragmenter`]: the Laguerre tessellation of a parent into fragments.
+//! - [`model`]: the model inside a simulation (damage per step, breakage, events, E_cum(t)).
 //! - [`damage`]: the per-body damage state machine (E_cum with the loading-peak rule, strength U).
 pub mod damage;
 pub mod formulas;
 pub mod fragmenter;
+pub mod model;
 pub mod pchip;
 pub mod progeny;
 pub mod targets;
@@ -18,5 +20,6 @@ pub mod targets;
 pub use damage::Damage;
 pub use fragmenter::{fragment, FinesPolicy, Fragment, Fragmentation};
 pub use formulas::{breakage_probability, minimum_energy, t10, tn};
+pub use model::{BodyDamage, BreakageEvent, BreakageModel, BreakageSettings};
 pub use progeny::ProgenyCurve;
 pub use targets::target_sizes;

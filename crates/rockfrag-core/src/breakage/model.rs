@@ -1,0 +1,237 @@
+//! The breakage model inside a running simulation (spec §4): per-step damage accumulation of
+//! every breakable body, the breakage decision, replacement of a broken body by its fragments,
+//! the event log, and the E_cum(t) record of the tracked block.
+use super::damage::Damage;
+use super::formulas::{minimum_energy, t10};
+use super::fragmenter::{fragment, FinesPolicy};
+use super::progeny::ProgenyCurve;
+use super::targets::target_sizes;
+use crate::dynamics::{BodyDesc, BodyId, EnergyPartition, EngineError, World};
+use crate::math::{Rot3, Vec3};
+use crate::rng;
+use std::collections::HashMap;
+
+/// Settings of the breakage model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BreakageSettings {
+    /// Seed of the strength and fragment streams (`rng::stream(seed, "strength", body_id)`).
+    pub seed: u64,
+    /// How a contact's loading work is shared between its bodies.
+    pub energy_partition: EnergyPartition,
+    /// Minimum fragment size as a fraction of the original block's size, in (0, 1): no smaller
+    /// fragment is made, and a fragment no larger than it never breaks.
+    pub min_fragment_fraction: f64,
+    /// What happens to material finer than the minimum fragment size.
+    pub fines: FinesPolicy,
+    /// Probe mode: record E_cum and P, never break.
+    pub probe: bool,
+    /// Share of the parent's E_cum a fragment starts with, in [0, 1] (0: fresh, the default).
+    pub inherit_damage: f64,
+}
+
+impl Default for BreakageSettings {
+    fn default() -> Self {
+        BreakageSettings {
+            seed: 0,
+            energy_partition: EnergyPartition::Compliance,
+            min_fragment_fraction: 0.05,
+            fines: FinesPolicy::Absorb,
+            probe: false,
+            inherit_damage: 0.0,
+        }
+    }
+}
+
+impl BreakageSettings {
+    /// Check the ranges; the error names the setting.
+    pub fn validate(&self) -> Result<(), EngineError> {
+        let f = self.min_fragment_fraction;
+        if !(f > 0.0 && f < 1.0) {
+            return Err(EngineError::InvalidInput { name: "breakage.min_fragment_fraction", value: f.to_string(), allowed: "in (0, 1)" });
+        }
+        let s = self.inherit_damage;
+        if !(0.0..=1.0).contains(&s) {
+            return Err(EngineError::InvalidInput { name: "breakage.inherit_damage", value: s.to_string(), allowed: "in [0, 1]" });
+        }
+        Ok(())
+    }
+}
+
+/// One breakage.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BreakageEvent {
+    /// Simulated time (s).
+    pub time: f64,
+    /// The broken body.
+    pub parent_id: BodyId,
+    /// Its size (m).
+    pub parent_size: f64,
+    /// Its cumulative specific energy at breakage (J/kg).
+    pub e_cum: f64,
+    /// t10 of its progeny.
+    pub t10: f64,
+    /// The contact point that delivered the most loading work (m).
+    pub contact_point: Vec3,
+    /// The fragments' ids and sizes (m).
+    pub fragment_ids: Vec<BodyId>,
+    /// Sizes (m) of the fragments, in the order of `fragment_ids`.
+    pub fragment_sizes: Vec<f64>,
+    /// Volume booked as fines (m³; 0 with the absorb policy).
+    pub fines_volume: f64,
+}
+
+/// Damage and lineage of one breakable body.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyDamage {
+    /// E_cum, peak and strength.
+    pub damage: Damage,
+    /// Generation: 0 for an original body, parent's + 1 for a fragment.
+    pub generation: u32,
+    /// Size of the original (generation-0) body this one came from (m).
+    pub original_size: f64,
+}
+
+/// The breakage model of a simulation.
+#[derive(Clone, Debug)]
+pub struct BreakageModel {
+    settings: BreakageSettings,
+    bodies: HashMap<BodyId, BodyDamage>,
+    events: Vec<BreakageEvent>,
+    tracked: Option<BodyId>,
+    history: Vec<(f64, f64)>,
+}
+
+impl BreakageModel {
+    /// A model with `settings` (validated); `world` gets the energy partition.
+    pub fn new(settings: BreakageSettings, world: &mut World) -> Result<Self, EngineError> {
+        settings.validate()?;
+        world.set_energy_partition(settings.energy_partition);
+        Ok(BreakageModel { settings, bodies: HashMap::new(), events: Vec::new(), tracked: None, history: Vec::new() })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &BreakageSettings {
+        &self.settings
+    }
+
+    /// Every breakage so far, in time order.
+    pub fn events(&self) -> &[BreakageEvent] {
+        &self.events
+    }
+
+    /// Damage state of a breakable body seen by the model (after its first update).
+    pub fn body(&self, id: BodyId) -> Option<&BodyDamage> {
+        self.bodies.get(&id)
+    }
+
+    /// Track `id` (the block): its E_cum(t), then that of its largest fragment, is recorded.
+    /// Without a call, the first breakable body (in index order) at the first update is tracked.
+    pub fn track(&mut self, id: BodyId) {
+        self.tracked = Some(id);
+    }
+
+    /// The tracked body now.
+    pub fn tracked(&self) -> Option<BodyId> {
+        self.tracked
+    }
+
+    /// (time, E_cum) of the tracked body at every step where it changed (and at its start).
+    pub fn e_cum_history(&self) -> &[(f64, f64)] {
+        &self.history
+    }
+
+    /// One update after a world step: accumulate damage, break what fails, record.
+    pub fn update(&mut self, world: &mut World) -> Result<(), EngineError> {
+        let mut failing = Vec::new();
+        let (ids, flags, masses, sizes, energies) =
+            (world.body_ids(), world.breakable_flags(), world.masses(), world.sizes(), world.loading_energies());
+        let materials = world.body_materials();
+        for i in 0..ids.len() {
+            if !flags[i] {
+                continue;
+            }
+            let Some(params) = world.materials()[materials[i]].breakage.as_ref() else { continue };
+            let seed = self.settings.seed;
+            let state = self.bodies.entry(ids[i]).or_insert_with(|| BodyDamage {
+                damage: Damage::for_body(seed, ids[i]),
+                generation: 0,
+                original_size: sizes[i],
+            });
+            let before = state.damage.e_cum;
+            state.damage.update(energies[i] / masses[i], minimum_energy(sizes[i], params));
+            let may_break = sizes[i] > self.settings.min_fragment_fraction * state.original_size;
+            if !self.settings.probe && may_break && state.damage.breaks(sizes[i], params) {
+                failing.push(ids[i]);
+            }
+            if self.tracked.is_none() {
+                self.tracked = Some(ids[i]);
+                self.history.push((world.time(), before));
+            }
+            if self.tracked == Some(ids[i]) && state.damage.e_cum != before {
+                self.history.push((world.time(), state.damage.e_cum));
+            }
+        }
+        for id in failing {
+            self.break_body(world, id)?;
+        }
+        Ok(())
+    }
+
+    /// Replace body `id` by its fragments.
+    fn break_body(&mut self, world: &mut World, id: BodyId) -> Result<(), EngineError> {
+        let i = world.body_index(id).ok_or(EngineError::UnknownBody(id))?;
+        let state = self.bodies[&id];
+        let material = world.body_materials()[i];
+        let params = world.materials()[material].breakage.clone().expect("breakable bodies have breakage constants");
+        let shape = world.world_shape(id).ok_or(EngineError::UnknownBody(id))?;
+        let (v, w, size) = (world.velocities()[i], world.angular_velocities()[i], world.sizes()[i]);
+        let contact_point = world.body_peak_contact(id).map_or(shape.centroid(), |(p, _)| p);
+        let t10 = t10(state.damage.e_cum, size, &params);
+        let invalid = |msg: String| EngineError::InvalidInput { name: "breakage", value: msg, allowed: "a breakable parent" };
+        let curve = ProgenyCurve::new(t10, size, &params).map_err(invalid)?;
+        let min_size = self.settings.min_fragment_fraction * state.original_size;
+        let mut r = rng::stream(self.settings.seed, "fragments", id);
+        let targets = target_sizes(&curve, shape.volume(), min_size, &mut r);
+        let split = fragment(&shape, v, w, contact_point, &targets, min_size, self.settings.fines, &mut r).map_err(invalid)?;
+        let sizes: Vec<f64> = split.fragments.iter().map(|f| f.shape.size()).collect();
+        let parts = split
+            .fragments
+            .into_iter()
+            .map(|f| BodyDesc {
+                position: f.shape.centroid(),
+                shape: f.shape,
+                material,
+                orientation: Rot3::IDENTITY,
+                velocity: f.velocity,
+                angular_velocity: f.angular_velocity,
+                fixed: false,
+                breakable: true,
+            })
+            .collect();
+        let new_ids = world.replace_body(id, parts)?;
+        for &k in &new_ids {
+            let mut damage = Damage::for_body(self.settings.seed, k);
+            damage.e_cum = self.settings.inherit_damage * state.damage.e_cum;
+            self.bodies.insert(k, BodyDamage { damage, generation: state.generation + 1, original_size: state.original_size });
+        }
+        if self.tracked == Some(id) {
+            let largest = new_ids.iter().zip(&sizes).max_by(|a, b| a.1.total_cmp(b.1)).map(|(&k, _)| k);
+            self.tracked = largest;
+            if let Some(k) = largest {
+                self.history.push((world.time(), self.bodies[&k].damage.e_cum));
+            }
+        }
+        self.events.push(BreakageEvent {
+            time: world.time(),
+            parent_id: id,
+            parent_size: size,
+            e_cum: state.damage.e_cum,
+            t10,
+            contact_point,
+            fragment_ids: new_ids,
+            fragment_sizes: sizes,
+            fines_volume: split.fines_volume,
+        });
+        Ok(())
+    }
+}
