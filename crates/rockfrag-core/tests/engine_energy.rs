@@ -19,11 +19,13 @@ pub fn rocks_in_a_box(w: &mut World, n: usize, material: usize) {
     }
 }
 
-/// Measured 1.2 % (spec: 0.5 %): the wall contacts are power-consistent (36 rocks, mostly wall
-/// contacts: 0.46 %), the rock–rock narrow phase (EPA depth, clipped-face centre) is not yet.
+/// Measured 2.0 % (spec: 0.5 %), not dt-dependent (2.2 % with a third of the step): the wall
+/// contacts are power-consistent, the rock–rock narrow phase (EPA depth, force at the clipped
+/// face centre) is not, and sustained rock–rock contacts slowly pump energy (the 20 largest
+/// single-step changes make 0.3 J of the 6 J gained).
 /// Run with `cargo test --release -- --ignored` to see the figure.
 #[test]
-#[ignore = "fails at 1.2 % drift: rock-rock narrow phase not yet power-consistent"]
+#[ignore = "fails at 2.0 % drift: rock-rock narrow phase not yet power-consistent"]
 fn elastic_frictionless_rocks_conserve_energy_over_one_second() {
     let mut w = awake_world(Vec3::new(0.0, 0.0, -9.81));
     let m = w.add_material(material(1.0, 0.0, 1e-3)).unwrap();
@@ -42,3 +44,22 @@ fn elastic_frictionless_rocks_conserve_energy_over_one_second() {
     assert!(e1.dissipated_normal.abs() < 1e-9 && e1.dissipated_friction == 0.0);
 }
 
+
+#[test]
+fn an_elastic_spinning_rock_bouncing_in_a_box_conserves_energy() {
+    // The wall contact alone (power-consistent smooth maximum, see contact::plane_contact).
+    let mut w = awake_world(Vec3::new(0.0, 0.0, -9.81));
+    let m = w.add_material(material(1.0, 0.0, 1e-3)).unwrap();
+    w.add_box(0.4, 0.4, 2.0, m);
+    let desc = BodyDesc { orientation: random_orientation(4), angular_velocity: Vec3::new(4.0, -7.0, 3.0), ..body(random_rock(4, 0.1), m, Vec3::new(0.0, 0.0, 0.3), Vec3::new(1.5, 0.7, -1.0)) };
+    w.add_body(desc).unwrap();
+    let e0 = w.energy().total();
+    let (mut worst, mut touching) = (0.0f64, 0);
+    for _ in 0..(1.0 / w.dt()).ceil() as usize {
+        w.step_once().unwrap();
+        worst = worst.max((w.energy().total() - e0).abs() / e0);
+        touching += !w.contacts().is_empty() as usize;
+    }
+    println!("one rock, ε = 1, μ = 0, 1 s: {touching} steps in wall contact, worst |ΔE|/E0 = {worst:.3e}");
+    assert!(touching > 100 && worst < 5e-3);
+}

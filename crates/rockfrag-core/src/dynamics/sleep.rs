@@ -2,7 +2,8 @@
 //! below `speed` for `duration` seconds is put to sleep: its velocities are zeroed (the kinetic
 //! energy is booked as numerical dissipation) and it is not integrated. Contacts between two
 //! bodies that are asleep or fixed are frozen with their forces kept. A sleeping body wakes
-//! when an awake body moving faster than `speed` touches it. This is how the part of a bed that
+//! when an awake body moving faster than `wake_speed` touches it (above `speed`, so that the
+//! slight jitter of a resting neighbour does not keep a bed awake). This is how the part of a bed that
 //! an impact never reaches costs nothing.
 
 /// Sleep settings.
@@ -14,10 +15,12 @@ pub struct SleepSettings {
     pub speed: f64,
     /// Time a body must stay below the threshold (s).
     pub duration: f64,
+    /// Speed of an awake body (m/s) above which it wakes the sleeping bodies it touches.
+    pub wake_speed: f64,
 }
 
 impl Default for SleepSettings {
     fn default() -> Self {
-        SleepSettings { enabled: true, speed: 1e-3, duration: 0.02 }
+        SleepSettings { enabled: true, speed: 1e-3, duration: 0.02, wake_speed: 1e-2 }
     }
 }

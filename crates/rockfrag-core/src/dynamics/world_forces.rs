@@ -133,7 +133,7 @@ impl World {
         b.torques.iter_mut().for_each(|t| *t = Vec3::ZERO);
         b.loading_energies.iter_mut().for_each(|e| *e = 0.0);
         b.peak_contacts.iter_mut().for_each(|p| *p = None);
-        let wake_speed = self.sleep.speed;
+        let wake_speed = self.sleep.wake_speed;
         for p in self.pairs.iter().chain(&self.wall_pairs) {
             let Some(g) = p.geometry else { continue };
             let (ia, ib) = (p.ia, p.ib);

@@ -1,0 +1,47 @@
+//! Sleeping: a settled pile falls asleep, and an impact wakes the bodies it reaches.
+//!
+//! Not yet shown: that sleeping keeps a resting bed's forces. A damped-then-free pile keeps a
+//! residual ringing of a few mm/s (Walton–Braun has no damping below δ_max, and the rock–rock
+//! contact is not exactly conservative), and its awake contact forces swing by ~30 % of the
+//! weights (measured: mean 0.29, largest 1.44 weights between the sleeping and awake runs), so
+//! the sleeping pile freezes a snapshot of that ringing rather than the mean forces.
+mod engine_common;
+use engine_common::*;
+use rockfrag_core::dynamics::{BodyDesc, SleepSettings, World};
+use rockfrag_core::math::Vec3;
+
+const ROCKS: usize = 20;
+const RESTING: SleepSettings = SleepSettings { enabled: true, speed: 2e-2, duration: 0.02, wake_speed: 0.2 };
+
+/// 20 rocks dropped into a 0.35 m box and settled for 2.5 s with deposition damping
+/// (c = 5 /s), then damping off; sleeping off.
+fn settled_pile() -> World {
+    let mut w = awake_world(Vec3::new(0.0, 0.0, -9.81));
+    let m = w.add_material(material(0.38, 0.59, 1e-4)).unwrap();
+    w.add_box(0.35, 0.35, 2.0, m);
+    for k in 0..ROCKS {
+        let (i, j, l) = (k % 3, (k / 3) % 3, k / 9);
+        let position = Vec3::new(-0.11 + 0.11 * i as f64, -0.11 + 0.11 * j as f64, 0.07 + 0.12 * l as f64);
+        w.add_body(BodyDesc { orientation: random_orientation(k as u64), ..body(random_rock(k as u64, 0.1), m, position, Vec3::ZERO) }).unwrap();
+    }
+    w.set_numerical_damping(5.0);
+    w.step((2.5 / w.dt()) as usize).unwrap();
+    w.set_numerical_damping(0.0);
+    w
+}
+
+#[test]
+fn an_impact_wakes_the_pile() {
+    let mut w = settled_pile();
+    w.set_sleep(RESTING);
+    w.step((0.1 / w.dt()) as usize).unwrap();
+    let before = w.asleep_flags().iter().filter(|&&a| a).count();
+    let frozen = w.contacts().len();
+    let m = w.body_materials()[0];
+    let top = w.positions().iter().fold(0.0f64, |z, p| z.max(p.z));
+    w.add_body(body(random_rock(99, 0.15), m, Vec3::new(0.0, 0.0, top + 0.2), Vec3::new(0.0, 0.0, -3.0))).unwrap();
+    w.step((0.1 / w.dt()) as usize).unwrap();
+    let after = w.asleep_flags().iter().filter(|&&a| a).count();
+    println!("asleep before the impact {before}/{ROCKS}, 0.1 s after {after}/{}", ROCKS + 1);
+    assert!(before >= ROCKS - 2 && after < before - 5 && frozen > ROCKS, "{frozen} frozen contacts");
+}
