@@ -219,3 +219,12 @@ def test_sweep_where_nothing_broke(tmp_path, capsys):
     assert not (tmp_path / "out" / "k.json").exists()
     assert (tmp_path / "out" / "figures" / "size_distributions.png").is_file()
     assert not (tmp_path / "out" / "figures" / "force_chains.png").exists()
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--plane", "xx"], "plane = 'xx'"), (["--bootstrap", "-1"], "n_bootstrap = -1"),
+    (["--cutoff", "2"], "cutoff_fraction = 2.0"), (["--ultimate", "fractal", "--alpha", "4"], "alpha = 4.0"),
+])
+def test_bad_settings_named(sweep_dir, tmp_path, capsys, argv, match):
+    assert main(["analyze", str(sweep_dir), "--out", str(tmp_path), *argv]) == 2
+    assert match in capsys.readouterr().err

@@ -35,9 +35,6 @@ def register(subparsers) -> None:
 def _cmd_analyze(args) -> int:
     from rockfrag.analysis.pipeline import AnalysisSettings, analyze_sweep
 
-    if args.bootstrap < 0:
-        print(f"error: --bootstrap = {args.bootstrap}: must be >= 0", file=sys.stderr)
-        return 2
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:

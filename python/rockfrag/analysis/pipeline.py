@@ -52,6 +52,16 @@ class AnalysisSettings:
     seed: int = 0
     plane: str = "xz"
 
+    def __post_init__(self):
+        breakage_potential(self.cutoff_fraction, self.ultimate, self.alpha)  # checks those three
+        if not 0 < self.confidence < 1:
+            raise ValueError(f"confidence = {self.confidence!r}: must be between 0 and 1")
+        if self.n_bootstrap < 0:
+            raise ValueError(f"n_bootstrap = {self.n_bootstrap!r}: must be >= 0")
+        if sorted(self.plane) not in (["x", "z"], ["y", "z"], ["x", "y"]):
+            raise ValueError(f"plane = {self.plane!r}: must be two different letters of x, y, z "
+                             "(e.g. 'xz')")
+
     def ultimate_label(self) -> str:
         """How the report names the ultimate grading."""
         if self.ultimate == "cutoff":
@@ -192,7 +202,6 @@ def analyze_sweep(sweep_dir, out_dir=None, settings: AnalysisSettings | None = N
     AnalysisResult
     """
     settings = settings or AnalysisSettings()
-    breakage_potential(settings.cutoff_fraction, settings.ultimate, settings.alpha)  # validates
     sweep = load_sweep(sweep_dir)
     out = Path(out_dir) if out_dir is not None else sweep.path / "analysis"
     tables_dir, fig_dir = out / "tables", out / "figures"
