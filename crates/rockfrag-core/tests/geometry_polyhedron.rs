@@ -143,3 +143,37 @@ fn bad_inputs_are_errors_with_messages() {
     let e = ConvexPolyhedron::from_points(&nan).unwrap_err();
     assert!(e.to_string().contains("not finite"), "{e}");
 }
+
+#[test]
+fn awkward_point_clouds_give_a_valid_hull_or_an_error() {
+    let mut rng = TestRng(23);
+    for round in 0..600 {
+        let n = 4 + round % 40;
+        let mut pts: Vec<Vec3> = (0..n).map(|_| rng.vec_in(-1.0, 1.0)).collect();
+        match round % 6 {
+            0 => pts.iter_mut().for_each(|p| p.z *= 1e-7),        // thin slab
+            1 => pts.iter_mut().for_each(|p| *p += Vec3::splat(1e6)), // far from the origin
+            2 => {
+                let copy = pts.clone();
+                pts.extend(copy); // every point twice
+            }
+            3 => pts.iter_mut().for_each(|p| *p = (*p * 4.0).round() / 4.0), // lattice: many coplanar
+            4 => pts.iter_mut().for_each(|p| { p.y *= 1e-7; p.z *= 1e-7 }), // needle
+            _ => pts.iter_mut().for_each(|p| *p *= 1e-9),           // tiny
+        }
+        match ConvexPolyhedron::from_points(&pts) {
+            Ok(h) => {
+                let scale = h.bounding_radius() + h.centroid().length();
+                assert_valid(&h, 1e-8 * scale);
+                assert!(h.volume() > 0.0);
+                for p in &pts {
+                    for (nrm, d) in h.face_normals().iter().zip(h.face_offsets()) {
+                        assert!(nrm.dot(*p) - d <= 1e-8 * scale, "round {round}: input point outside the hull by {:e} (scale {scale})", nrm.dot(*p) - d);
+                    }
+                }
+            }
+            // Only clouds of very few points may be flat within the tolerance.
+            Err(e) => assert!(n < 8 && e.to_string().contains("plane or line"), "round {round}: {e}"),
+        }
+    }
+}

@@ -1,11 +1,13 @@
-//! `ConvexPolyhedron::from_points`: parry's quickhull, then coplanar triangles merged into
-//! polygon faces (parry returns triangles only).
+//! `ConvexPolyhedron::from_points`: parry's quickhull (checked, and repeated on the whitened
+//! cloud when it fails on thin inputs), then coplanar triangles merged into polygon faces
+//! (parry returns triangles only).
 use super::error::GeometryError;
 use super::polyhedron::ConvexPolyhedron;
-use crate::math::{Vec2, Vec3};
+use crate::math::{Mat3, Vec3};
 use parry3d_f64::transformation::try_convex_hull;
+use std::collections::HashMap;
 
-/// Relative tolerance for "same plane" and "collinear" (times the point cloud's extent).
+/// Relative tolerance for "same plane" (times the point cloud's extent).
 const PLANE_TOL: f64 = 1e-9;
 
 impl ConvexPolyhedron {
@@ -23,11 +25,9 @@ impl ConvexPolyhedron {
         if let Some(i) = points.iter().position(|p| !p.is_finite()) {
             return Err(GeometryError::NotFinite(format!("point {i} = {:?} is not finite", points[i])));
         }
-        let extent = spanned_extent(points)?;
-        let (hull_points, triangles) = try_convex_hull(points).map_err(|e| {
-            GeometryError::Degenerate(format!("convex hull of {} points failed: {e:?}", points.len()))
-        })?;
-        let poly = merge_coplanar(&hull_points, &triangles, extent);
+        check_spans_solid(points)?;
+        let (space, triangles) = hull_triangles(points)?;
+        let poly = merge_coplanar(points, &space, &triangles)?;
         if !(poly.volume() > 0.0) || poly.faces().len() < 4 {
             return Err(GeometryError::Degenerate(format!(
                 "the convex hull of {} points has no volume (points coplanar within round-off)",
@@ -38,9 +38,9 @@ impl ConvexPolyhedron {
     }
 }
 
-/// The diagonal of the bounding box, after checking the points span a solid: the largest
-/// tetrahedron built greedily from extreme points must have a height > PLANE_TOL · extent.
-fn spanned_extent(points: &[Vec3]) -> Result<f64, GeometryError> {
+/// Check the points span a solid: the tetrahedron built greedily from extreme points must have
+/// a height > PLANE_TOL · the bounding box diagonal.
+fn check_spans_solid(points: &[Vec3]) -> Result<(), GeometryError> {
     let lo = points.iter().copied().fold(Vec3::splat(f64::INFINITY), Vec3::min);
     let hi = points.iter().copied().fold(Vec3::splat(f64::NEG_INFINITY), Vec3::max);
     let extent = (hi - lo).length();
@@ -59,104 +59,245 @@ fn spanned_extent(points: &[Vec3]) -> Result<f64, GeometryError> {
             points.len()
         )));
     }
-    Ok(extent)
+    Ok(())
 }
 
-/// One polygon face under construction: accumulated area-weighted normal and its vertices.
-struct FaceCluster {
-    normal: Vec3,
-    unit: Vec3,
-    offset: f64,
-    vertices: Vec<u32>,
+/// The points the hull was computed on and its triangles (indices into `points`,
+/// counter-clockwise seen from outside).
+///
+/// parry's quickhull is run on the points as given, which keeps exact coplanarity exact. If
+/// its mesh is not a closed, locally convex surface (it breaks on slabs or needles thinner
+/// than ~1e-6 of their length), it is run again on the whitened cloud (see [`whiten`]): the
+/// hull's combinatorics are affine-invariant, and there the cloud is well-conditioned.
+fn hull_triangles(points: &[Vec3]) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GeometryError> {
+    if let Some(triangles) = quickhull(points).filter(|t| is_closed_and_convex(points, t)) {
+        return Ok((points.to_vec(), triangles));
+    }
+    // Twice: the second pass repairs what round-off left of a very thin first covariance.
+    let mut white = points.to_vec();
+    whiten(&mut white);
+    whiten(&mut white);
+    match quickhull(&white).filter(|t| is_closed_and_convex(&white, t)) {
+        Some(triangles) => Ok((white, triangles)),
+        None => Err(GeometryError::Degenerate(format!(
+            "the convex hull of {} points failed: they are too close to coplanar or collinear",
+            points.len()
+        ))),
+    }
 }
 
-/// Merge the hull's triangles by supporting plane (on a convex hull, triangles with the same
-/// outward plane belong to the same face) and order each face's vertices counter-clockwise.
-fn merge_coplanar(points: &[Vec3], triangles: &[[u32; 3]], extent: f64) -> ConvexPolyhedron {
-    let mut clusters: Vec<FaceCluster> = Vec::new();
-    for tri in triangles {
-        let [a, b, c] = tri.map(|i| points[i as usize]);
-        let n = (b - a).cross(c - a);
-        let Some(unit) = n.try_normalize() else { continue };
-        let offset = unit.dot(a);
-        let found = clusters.iter_mut().find(|f| {
-            f.unit.dot(unit) > 1.0 - PLANE_TOL && (f.offset - offset).abs() <= PLANE_TOL * extent
-        });
-        match found {
-            Some(f) => {
-                f.normal += n;
-                f.vertices.extend_from_slice(tri);
+/// parry's quickhull with triangles indexing `points` (parry returns copies of its input
+/// points, without the unused ones).
+fn quickhull(points: &[Vec3]) -> Option<Vec<[u32; 3]>> {
+    let (hull_points, mut triangles) = try_convex_hull(points).ok()?;
+    let key = |p: &Vec3| p.to_array().map(f64::to_bits);
+    let mut index = HashMap::with_capacity(points.len());
+    for (i, p) in points.iter().enumerate().rev() {
+        index.insert(key(p), i as u32);
+    }
+    let original: Vec<u32> = hull_points.iter().map(|p| index.get(&key(p)).copied()).collect::<Option<_>>()?;
+    for t in &mut triangles {
+        *t = t.map(|i| original[i as usize]);
+    }
+    Some(triangles)
+}
+
+/// Whether `triangles` form a closed, consistently oriented surface with a positive volume,
+/// convex at every edge, with every point not on it inside every triangle's plane (within
+/// PLANE_TOL of the extent). A closed surface convex at every edge bounds a convex body
+/// (Hadamard's theorem), so the hull's own vertices need only the edge test.
+fn is_closed_and_convex(points: &[Vec3], triangles: &[[u32; 3]]) -> bool {
+    let mut twin = HashMap::with_capacity(3 * triangles.len());
+    for (k, t) in triangles.iter().enumerate() {
+        for j in 0..3 {
+            if twin.insert((t[j], t[(j + 1) % 3]), k).is_some() {
+                return false;
             }
-            None => clusters.push(FaceCluster { normal: n, unit, offset, vertices: tri.to_vec() }),
         }
     }
-    let mut index = vec![u32::MAX; points.len()];
-    let mut vertices = Vec::new();
-    let (mut faces, mut normals, mut offsets) = (Vec::new(), Vec::new(), Vec::new());
-    for cluster in clusters {
-        let n = cluster.normal.normalize();
-        let mut ids = cluster.vertices;
-        ids.sort_unstable();
-        ids.dedup();
-        let lp = ccw_polygon(points, &ids, n, extent);
-        if lp.len() < 3 {
-            continue;
+    let lo = points.iter().copied().fold(Vec3::splat(f64::INFINITY), Vec3::min);
+    let hi = points.iter().copied().fold(Vec3::splat(f64::NEG_INFINITY), Vec3::max);
+    let tol = PLANE_TOL * (hi - lo).length();
+    let mut on_hull = vec![false; points.len()];
+    let mut volume = 0.0;
+    let mut planes = Vec::with_capacity(triangles.len());
+    for t in triangles {
+        let [a, b, c] = t.map(|i| points[i as usize]);
+        let n = (b - a).cross(c - a).normalize_or_zero();
+        volume += (a - lo).dot((b - lo).cross(c - lo));
+        for j in 0..3 {
+            on_hull[t[j] as usize] = true;
+            let Some(&nb) = twin.get(&(t[(j + 1) % 3], t[j])) else { return false };
+            if triangles[nb].iter().any(|&i| n.dot(points[i as usize] - a) > tol) {
+                return false;
+            }
         }
-        let offset = lp.iter().map(|&i| n.dot(points[i as usize])).fold(f64::NEG_INFINITY, f64::max);
-        let face = lp
-            .into_iter()
-            .map(|i| {
-                if index[i as usize] == u32::MAX {
-                    index[i as usize] = vertices.len() as u32;
-                    vertices.push(points[i as usize]);
-                }
-                index[i as usize]
-            })
-            .collect();
-        faces.push(face);
-        normals.push(n);
-        offsets.push(offset);
+        planes.push((n, n.dot(a)));
     }
-    ConvexPolyhedron::from_parts(vertices, faces, normals, offsets)
+    let inside = |p: &Vec3| planes.iter().all(|(n, d)| n.dot(*p) - d <= tol);
+    volume > 0.0 && points.iter().zip(&on_hull).all(|(p, &on)| on || inside(p))
 }
 
-/// The corners of the planar point set `ids` (normal `n`) in counter-clockwise order seen from
-/// outside, without interior or collinear points (Andrew's monotone chain, by hand: parry has
-/// no index-returning 2-D hull).
-fn ccw_polygon(points: &[Vec3], ids: &[u32], n: Vec3, extent: f64) -> Vec<u32> {
-    let (u, w) = n.any_orthonormal_pair();
-    let mut pts: Vec<(Vec2, u32)> = ids
+/// Map `points` in place to x' = L⁻¹ (x − mean), with C = L Lᵀ the Cholesky factorisation of
+/// their covariance: afterwards the covariance is the identity up to round-off. Cholesky is
+/// backward stable for any symmetric positive definite C (Higham 2002, §10.1), so even a
+/// covariance with eigenvalues 1e14 apart comes out well-conditioned (a closed-form
+/// eigensolver's eigenvectors do not); pivots are floored at 1e-30 of the largest variance.
+fn whiten(points: &mut [Vec3]) {
+    let mean = points.iter().copied().sum::<Vec3>() / points.len() as f64;
+    let c = points.iter().fold(Mat3::ZERO, |acc, p| {
+        let d = *p - mean;
+        acc + Mat3::from_cols(d * d.x, d * d.y, d * d.z)
+    }) / points.len() as f64;
+    let floor = c.x_axis.x.max(c.y_axis.y).max(c.z_axis.z) * 1e-30;
+    let l11 = c.x_axis.x.max(floor).sqrt();
+    let (l21, l31) = (c.x_axis.y / l11, c.x_axis.z / l11);
+    let l22 = (c.y_axis.y - l21 * l21).max(floor).sqrt();
+    let l32 = (c.y_axis.z - l31 * l21) / l22;
+    let l33 = (c.z_axis.z - l31 * l31 - l32 * l32).max(floor).sqrt();
+    for p in points.iter_mut() {
+        let d = *p - mean;
+        let y1 = d.x / l11;
+        let y2 = (d.y - l21 * y1) / l22;
+        let y3 = (d.z - l31 * y1 - l32 * y2) / l33;
+        *p = Vec3::new(y1, y2, y3);
+    }
+}
+
+/// Merge the hull's triangles into polygon faces: adjacent triangles whose corners lie on the
+/// plane of the cluster's largest triangle form one face, whose loop is the cluster's boundary
+/// walked along the triangles' own edges. Coplanarity is decided in the space the hull was
+/// computed in (`space`: the points or their whitened copy; within PLANE_TOL of its extent;
+/// affine maps keep planes), the face planes are computed from the original points. Walking the mesh's
+/// edges keeps the result closed and consistently oriented whatever the tolerance decides;
+/// vertices left on only two faces (collinear on their common edge) are then dropped from both.
+fn merge_coplanar(points: &[Vec3], space: &[Vec3], triangles: &[[u32; 3]]) -> Result<ConvexPolyhedron, GeometryError> {
+    let broken = || GeometryError::Degenerate(format!("the convex hull of {} points is not a closed surface (round-off)", points.len()));
+    let lo = space.iter().copied().fold(Vec3::splat(f64::INFINITY), Vec3::min);
+    let hi = space.iter().copied().fold(Vec3::splat(f64::NEG_INFINITY), Vec3::max);
+    let extent = (hi - lo).length();
+    let area: Vec<Vec3> = triangles
         .iter()
-        .map(|&i| {
-            let p = points[i as usize];
-            (Vec2::new(p.dot(u), p.dot(w)), i)
+        .map(|t| {
+            let [a, b, c] = t.map(|i| space[i as usize]);
+            (b - a).cross(c - a)
         })
         .collect();
-    pts.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
-    let eps = PLANE_TOL * extent * extent;
-    let turns_left = |h: &[(Vec2, u32)], p: Vec2| {
-        let (o, a) = (h[h.len() - 2].0, h[h.len() - 1].0);
-        (a - o).perp_dot(p - o) > eps
-    };
-    let mut hull: Vec<(Vec2, u32)> = Vec::with_capacity(pts.len() + 1);
-    for &p in &pts {
-        while hull.len() >= 2 && !turns_left(&hull, p.0) {
-            hull.pop();
+    let mut twin = HashMap::with_capacity(3 * triangles.len());
+    for (k, t) in triangles.iter().enumerate() {
+        for j in 0..3 {
+            if twin.insert((t[j], t[(j + 1) % 3]), k).is_some() {
+                return Err(broken());
+            }
         }
-        hull.push(p);
     }
-    let lower_len = hull.len() + 1;
-    for &p in pts.iter().rev().skip(1) {
-        while hull.len() >= lower_len && !turns_left(&hull, p.0) {
-            hull.pop();
+    let neighbour = |k: usize, j: usize| twin.get(&(triangles[k][(j + 1) % 3], triangles[k][j])).copied();
+    let tol = PLANE_TOL * extent;
+    let tiny = (tol * extent) * 1e-6;
+    let mut order: Vec<usize> = (0..triangles.len()).collect();
+    order.sort_by(|&a, &b| area[b].length_squared().total_cmp(&area[a].length_squared()).then(a.cmp(&b)));
+    let mut cluster = vec![usize::MAX; triangles.len()];
+    let mut seeds: Vec<Vec3> = Vec::new();
+    for &seed in &order {
+        if cluster[seed] != usize::MAX || area[seed].length() <= tiny {
+            continue;
         }
-        hull.push(p);
+        let id = seeds.len();
+        let n0 = area[seed].normalize();
+        let d0 = n0.dot(space[triangles[seed][0] as usize]);
+        seeds.push(n0);
+        cluster[seed] = id;
+        let mut stack = vec![seed];
+        while let Some(k) = stack.pop() {
+            for j in 0..3 {
+                let Some(nb) = neighbour(k, j) else { return Err(broken()) };
+                let flat = area[nb].length() <= tiny;
+                let on_plane = triangles[nb].iter().all(|&i| (n0.dot(space[i as usize]) - d0).abs() <= tol);
+                if cluster[nb] == usize::MAX && on_plane && (flat || area[nb].dot(n0) > 0.0) {
+                    cluster[nb] = id;
+                    stack.push(nb);
+                }
+            }
+        }
     }
-    hull.pop();
-    let mut loop_ids: Vec<u32> = hull.into_iter().map(|(_, i)| i).collect();
-    // Counter-clockwise in (u, w) is counter-clockwise about n only if u × w = n.
-    if u.cross(w).dot(n) < 0.0 {
-        loop_ids.reverse();
+    // Zero-area triangles that no cluster reached join a neighbour's face.
+    while let Some(k) = (0..triangles.len()).find(|&k| cluster[k] == usize::MAX) {
+        let joined = (0..3).filter_map(|j| neighbour(k, j)).find(|&nb| cluster[nb] != usize::MAX);
+        cluster[k] = cluster[joined.ok_or_else(broken)?];
     }
-    loop_ids
+    let mut loops: Vec<Vec<u32>> = Vec::new();
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); seeds.len()];
+    for (k, &c) in cluster.iter().enumerate() {
+        members[c].push(k);
+    }
+    for tris in &members {
+        let mut boundary: Vec<(u32, u32)> = Vec::new();
+        for &k in tris {
+            for j in 0..3 {
+                if neighbour(k, j).map(|nb| cluster[nb]) != Some(cluster[k]) {
+                    boundary.push((triangles[k][j], triangles[k][(j + 1) % 3]));
+                }
+            }
+        }
+        match walk_loop(&boundary) {
+            Some(face) => loops.push(face),
+            None => loops.extend(tris.iter().map(|&k| triangles[k].to_vec())), // not a disk: keep triangles
+        }
+    }
+    drop_collinear(&mut loops, points.len());
+    let mut index = vec![u32::MAX; points.len()];
+    let mut vertices = Vec::new();
+    let (mut normals, mut offsets) = (Vec::new(), Vec::new());
+    for face in &mut loops {
+        // Newell's area vector of the loop gives the face's normal.
+        let c = points[face[0] as usize];
+        let newell: Vec3 = (1..face.len() - 1)
+            .map(|k| (points[face[k] as usize] - c).cross(points[face[k + 1] as usize] - c))
+            .sum();
+        let n = newell.normalize_or_zero();
+        offsets.push(face.iter().map(|&i| n.dot(points[i as usize])).fold(f64::NEG_INFINITY, f64::max));
+        normals.push(n);
+        for i in face.iter_mut() {
+            if index[*i as usize] == u32::MAX {
+                index[*i as usize] = vertices.len() as u32;
+                vertices.push(points[*i as usize]);
+            }
+            *i = index[*i as usize];
+        }
+    }
+    Ok(ConvexPolyhedron::from_parts(vertices, loops, normals, offsets))
+}
+
+/// The single closed loop formed by directed `edges`, or `None` if they form several loops or
+/// pass a vertex twice.
+fn walk_loop(edges: &[(u32, u32)]) -> Option<Vec<u32>> {
+    let (start, mut at) = *edges.first()?;
+    let mut face = vec![start];
+    while at != start {
+        if face.len() > edges.len() || face.contains(&at) {
+            return None;
+        }
+        face.push(at);
+        at = edges.iter().find(|e| e.0 == at)?.1;
+    }
+    (face.len() == edges.len() && face.len() >= 3).then_some(face)
+}
+
+/// Remove from both of its faces every vertex that lies on exactly two faces (a point on
+/// their common edge), when both faces keep at least 3 vertices.
+fn drop_collinear(loops: &mut [Vec<u32>], n_points: usize) {
+    let mut faces_of = vec![Vec::new(); n_points];
+    for (f, face) in loops.iter().enumerate() {
+        for &i in face {
+            faces_of[i as usize].push(f);
+        }
+    }
+    for (i, fs) in faces_of.iter().enumerate() {
+        if let [a, b] = fs[..] {
+            if loops[a].len() > 3 && loops[b].len() > 3 {
+                loops[a].retain(|&v| v as usize != i);
+                loops[b].retain(|&v| v as usize != i);
+            }
+        }
+    }
 }
