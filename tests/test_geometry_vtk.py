@@ -77,6 +77,9 @@ def test_vtk_oracle_reads_the_polyhedra(tmp_path):
         assert cell.GetCellType() == VTK_POLYHEDRON
         assert cell.GetNumberOfFaces() == len(rock.faces)
         assert cell.GetNumberOfPoints() == len(rock.vertices)
+        # VTK's own polyhedron volume (divergence theorem over our faces) and convexity test.
+        assert cell.ComputeVolume() == pytest.approx(rock.volume, rel=1e-12)
+        assert cell.IsConvex()
         bounds = np.array(cell.GetBounds()).reshape(3, 2)
         np.testing.assert_allclose(bounds[:, 0], rock.vertices.min(axis=0))
         np.testing.assert_allclose(bounds[:, 1], rock.vertices.max(axis=0))
