@@ -91,6 +91,11 @@ impl PairState {
         (self.a, self.b)
     }
 
+    /// Whether the pair carries no contact history (nothing to forget).
+    pub fn is_open(&self) -> bool {
+        self.last_overlap == 0.0 && self.normal_history.max_overlap == 0.0 && self.spring == Vec3::ZERO && self.force_a == Vec3::ZERO && self.elastic == 0.0
+    }
+
     /// Forget the contact (it opened): history, forces, loading work. The cache is kept.
     pub fn open(&mut self) {
         let cache = self.cache;

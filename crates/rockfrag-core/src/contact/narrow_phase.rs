@@ -40,6 +40,11 @@ impl Placed<'_> {
 pub struct PairCache {
     /// Last known contact normal or separating axis (world frame, a -> b); zero if unknown.
     pub axis: Vec3,
+    /// A lower bound of the gap between the two bodies (m), 0 if unknown or touching. The
+    /// narrow phase sets it when it finds the bodies apart; the world lowers it each step by
+    /// how far the bodies' points can have moved (|v| + |ω| r) dt and skips the pair while it
+    /// stays positive.
+    pub clearance: f64,
 }
 
 /// Contact detection between convex bodies and against planes.

@@ -29,9 +29,14 @@ fn gap_along(a: Placed, b: Placed, n: Vec3) -> f64 {
 
 /// Contact between a and b (see the module doc).
 pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option<ContactGeometry> {
-    if cache.axis != Vec3::ZERO && gap_along(a, b, cache.axis) > 0.0 {
-        return None;
+    if cache.axis != Vec3::ZERO {
+        let gap = gap_along(a, b, cache.axis);
+        if gap > 0.0 {
+            cache.clearance = gap;
+            return None;
+        }
     }
+    cache.clearance = 0.0;
     let pose_a = Pose3::from_parts(a.position, a.orientation);
     let pose_b = Pose3::from_parts(b.position, b.orientation);
     let pos12 = pose_a.inv_mul(&pose_b);
@@ -43,6 +48,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
             let overlap = -(p2 - p1).dot(n1);
             cache.axis = normal;
             if overlap <= 0.0 {
+                cache.clearance = -overlap;
                 return None;
             }
             let witness_mid = pose_a * ((p1 + p2) * 0.5);
@@ -51,7 +57,8 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
         }
         GJKResult::NoIntersection(dir) => {
             let axis = a.orientation * dir;
-            cache.axis = if gap_along(a, b, axis) > 0.0 { axis } else { -axis };
+            let (gap, flipped) = (gap_along(a, b, axis), gap_along(a, b, -axis));
+            (cache.axis, cache.clearance) = if gap >= flipped { (axis, gap.max(0.0)) } else { (-axis, flipped.max(0.0)) };
             None
         }
         _ => None,
@@ -152,6 +159,7 @@ mod tests {
         let mut cache = PairCache::default();
         assert!(polyhedron_contact(a, b, &mut cache).is_none());
         assert!(gap_along(a, b, cache.axis) > 0.0, "a separating axis is cached: {cache:?}");
+        assert!(cache.clearance > 0.0 && cache.clearance <= 0.2 + 1e-12, "the gap is a lower bound of the distance: {cache:?}");
         let closer = placed(&cube, Vec3::new(0.95, 0.3, 0.0), Rot3::from_rotation_z(0.2));
         assert!(polyhedron_contact(a, closer, &mut cache).is_some());
     }

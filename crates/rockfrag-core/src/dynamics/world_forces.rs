@@ -35,9 +35,22 @@ fn active(b: &Bodies, p: &PairState) -> bool {
     b.moves(p.ia) || matches!(p.b, Contactee::Body(_)) && b.moves(p.ib)
 }
 
-fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState) {
+/// How far any point of body i can have moved over `dt` (upper bound).
+fn reach_of_motion(b: &Bodies, i: usize, dt: f64) -> f64 {
+    (b.velocities[i].length() + b.angular_velocities[i].length() * b.radii[i]) * dt
+}
+
+fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, dt: f64) {
+    let clearance = p.cache.clearance - reach_of_motion(b, p.ia, dt) - reach_of_motion(b, p.ib, dt);
+    if clearance > 0.0 {
+        p.cache.clearance = clearance;
+        p.geometry = None;
+        return;
+    }
     let reach = b.radii[p.ia] + b.radii[p.ib];
-    p.geometry = if (b.positions[p.ia] - b.positions[p.ib]).length_squared() > reach * reach {
+    let distance = (b.positions[p.ia] - b.positions[p.ib]).length();
+    p.geometry = if distance > reach {
+        p.cache.clearance = distance - reach;
         None
     } else {
         narrow.polyhedra(placed(b, p.ia), placed(b, p.ib), &mut p.cache)
@@ -51,7 +64,9 @@ fn point_velocity(b: &Bodies, i: usize, point: Vec3) -> Vec3 {
 /// Contact laws for one pair: normal (Walton–Braun), tangential (Coulomb spring), loading work.
 fn apply_laws(cx: &LawContext, p: &mut PairState) {
     let Some(g) = p.geometry else {
-        p.open();
+        if !p.is_open() {
+            p.open();
+        }
         return;
     };
     let b = cx.bodies;
@@ -100,7 +115,7 @@ impl World {
         let narrow = &*self.narrow;
         each_mut(&mut self.pairs, |_, p| {
             if active(b, p) {
-                narrow_body_pair(b, narrow, p);
+                narrow_body_pair(b, narrow, p, dt);
             }
         });
         let walls = &self.walls;
