@@ -1,5 +1,6 @@
 //! Convex polyhedra and everything built from them: hull, mass properties, clipping,
 //! Laguerre tessellation and the spherical-harmonic rock generator.
+mod bins;
 mod clip;
 mod error;
 mod hull;
