@@ -93,6 +93,20 @@ def _vertices_faces(body) -> tuple[np.ndarray, list[np.ndarray]]:
     return vertices, [np.asarray(f, dtype=np.int64) for f in faces]
 
 
+def _faces_stream(faces: list[np.ndarray], offset: int) -> np.ndarray:
+    """One cell's VTK faces stream: n_faces, then per face its point count and global ids."""
+    lens = np.array([len(f) for f in faces], dtype=np.int64)
+    out = np.empty(1 + len(lens) + int(lens.sum()), dtype=np.int64)
+    out[0] = len(lens)
+    count_at = 1 + np.arange(len(lens)) + np.concatenate(([0], np.cumsum(lens)[:-1]))
+    out[count_at] = lens
+    ids = np.ones(len(out), dtype=bool)
+    ids[0] = False
+    ids[count_at] = False
+    out[ids] = np.concatenate(faces) + offset
+    return out
+
+
 def write_polyhedra(path: str | os.PathLike, polyhedra: Iterable,
                     cell_data: Mapping[str, object] | None = None) -> Path:
     """Write polyhedra as ``VTK_POLYHEDRON`` cells of one unstructured grid (``.vtu``).
@@ -115,29 +129,20 @@ def write_polyhedra(path: str | os.PathLike, polyhedra: Iterable,
         The written file. ParaView opens it directly.
     """
     bodies = [_vertices_faces(b) for b in polyhedra]
-    offset = 0
-    connectivity, offsets, faces, face_offsets, points = [], [], [], [], []
-    for vertices, body_faces in bodies:
-        n = len(vertices)
-        points.append(vertices)
-        connectivity.append(np.arange(offset, offset + n, dtype=np.int64))
-        offsets.append(offset + n)
-        # faces stream per cell: n_faces, then (n_points, global point ids...) per face
-        stream = [len(body_faces)]
-        for f in body_faces:
-            stream.append(len(f))
-            stream.extend((f + offset).tolist())
-        faces.extend(stream)
-        face_offsets.append(len(faces))
-        offset += n
+    points = [v for v, _ in bodies]
+    sizes = np.array([len(v) for v in points], dtype=np.int64)
+    offsets = np.cumsum(sizes, dtype=np.int64)  # each cell's points, in order, end here
+    streams = [_faces_stream(faces, int(end - n)) for (_, faces), end, n in zip(bodies, offsets, sizes)]
+    faces = np.concatenate(streams) if streams else np.zeros(0, np.int64)
+    face_offsets = np.cumsum([len(x) for x in streams], dtype=np.int64)
     all_points = np.concatenate(points) if points else np.zeros((0, 3))
     root, piece = _grid(all_points, len(bodies))
     cells = ET.SubElement(piece, "Cells")
-    _data_array(cells, "connectivity", np.concatenate(connectivity) if connectivity else np.zeros(0, np.int64))
-    _data_array(cells, "offsets", np.asarray(offsets, dtype=np.int64))
+    _data_array(cells, "connectivity", np.arange(int(sizes.sum()), dtype=np.int64))
+    _data_array(cells, "offsets", offsets)
     _data_array(cells, "types", np.full(len(bodies), VTK_POLYHEDRON, dtype=np.uint8))
-    _data_array(cells, "faces", np.asarray(faces, dtype=np.int64))
-    _data_array(cells, "faceoffsets", np.asarray(face_offsets, dtype=np.int64))
+    _data_array(cells, "faces", faces)
+    _data_array(cells, "faceoffsets", face_offsets)
     _cell_data(piece, cell_data, len(bodies))
     return _write_xml(path, root)
 
