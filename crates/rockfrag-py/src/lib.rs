@@ -3,6 +3,7 @@
 use pyo3::prelude::*;
 
 mod breakage;
+mod drop_weight;
 mod geometry;
 mod material;
 mod simulation;
@@ -15,5 +16,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     geometry::register(m)?;
     simulation::register(m)?;
     breakage::register(m)?;
+    drop_weight::register(m)?;
     Ok(())
 }

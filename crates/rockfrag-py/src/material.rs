@@ -97,6 +97,12 @@ impl PyMaterial {
         self.inner.breakage.is_some()
     }
 
+    /// The breakage constants (``BreakageParams``), or None for materials that never break.
+    #[getter]
+    fn breakage(&self) -> Option<crate::breakage::PyBreakageParams> {
+        self.inner.breakage.clone().map(|inner| crate::breakage::PyBreakageParams { inner })
+    }
+
     /// The mechanical constants as a dict (e.g. for a cache key or a result file).
     fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let m = &self.inner;
