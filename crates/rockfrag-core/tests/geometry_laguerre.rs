@@ -211,3 +211,29 @@ fn fragments_of_fragments_and_lattice_ties() {
     }
     check_tessellation(&cube, &lattice, &[0.0; 216], &cells, &mut rng);
 }
+
+#[test]
+fn cells_add_up_to_the_parents_mass_properties() {
+    use rockfrag_core::geometry::{random_rock, RockParams};
+    use rockfrag_core::math::Mat3;
+    let mut rng = TestRng(31);
+    let rock = random_rock(0.8, 2, &RockParams::default()).unwrap().translated(Vec3::new(10.0, 0.0, -3.0));
+    let c = rock.centroid();
+    let r = rock.bounding_radius();
+    let pts: Vec<Vec3> = (0..150).map(|_| c + rng.vec_in(-r, r) * 0.8).collect();
+    let w: Vec<f64> = (0..150).map(|_| rng.range(0.0, 0.01 * r * r)).collect();
+    let cells = laguerre_cells(&rock, &pts, &w).unwrap();
+    let (mut moment, mut inertia) = (Vec3::ZERO, Mat3::ZERO);
+    for cell in cells.iter().flatten() {
+        // Parallel-axis shift of each cell's inertia to the parent's centroid.
+        let (v, d) = (cell.volume(), cell.centroid() - c);
+        moment += d * v;
+        let shift = Mat3::from_diagonal(Vec3::splat(d.length_squared())) - Mat3::from_cols(d * d.x, d * d.y, d * d.z);
+        inertia += cell.inertia_unit() + shift * v;
+    }
+    assert!(moment.length() < 1e-12 * rock.volume() * r);
+    let scale = rock.inertia_unit().abs().to_cols_array().iter().copied().fold(0.0, f64::max);
+    for (a, b) in inertia.to_cols_array().iter().zip(rock.inertia_unit().to_cols_array()) {
+        assert!((a - b).abs() < 1e-10 * scale, "{inertia:?} vs {:?}", rock.inertia_unit());
+    }
+}
