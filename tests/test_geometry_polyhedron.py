@@ -43,6 +43,8 @@ def test_octahedron_and_principal_axes_of_a_rotated_box():
     np.testing.assert_allclose(moments, expected, rtol=1e-12)
     assert np.linalg.det(axes) == pytest.approx(1.0, abs=1e-12)
     np.testing.assert_allclose(axes @ np.diag(moments) @ axes.T, moved.inertia, atol=1e-12)
+    np.testing.assert_allclose(moved.principal_dimensions, [3.0, 2.0, 0.5], atol=1e-12)
+    assert moved.sieve_size == pytest.approx(2.0, abs=1e-12)
     assert moved.volume == pytest.approx(box.volume, rel=1e-13)
 
 

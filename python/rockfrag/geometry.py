@@ -4,7 +4,8 @@
   ``vertices`` (n, 3), ``faces`` (list of index arrays, counter-clockwise seen from outside),
   ``face_normals``, ``face_offsets``, ``edges``, ``volume``, ``centroid``, ``inertia`` (3×3,
   about the centroid, unit density: multiply by the density in kg/m³ for kg·m²),
-  ``principal_inertia`` (moments, axes as columns), ``surface_area``, ``size``
+  ``principal_inertia`` (moments, axes as columns), ``principal_dimensions`` (extents along
+  those axes, largest first), ``sieve_size`` (the second-largest), ``surface_area``, ``size``
   (volume-equivalent sphere diameter), ``bounding_radius`` (about the centroid),
   ``sphericity`` (Wadell); methods ``clip(normal, offset)`` (the part with normal·x ≤ offset,
   or None), ``transformed(quaternion_wxyz, translation)``, ``scaled(factor)``.

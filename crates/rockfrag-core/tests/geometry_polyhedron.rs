@@ -47,6 +47,9 @@ fn box_closed_form_and_principal_axes() {
     assert_mat_close(axes * Mat3::from_diagonal(moments) * axes.transpose(), r.inertia_unit(), 1e-12);
     // The largest moment is about the box's shortest side (local z).
     assert!(axes.z_axis.dot(q * Vec3::Z).abs() > 1.0 - 1e-12);
+    // Principal dimensions are the box's sides, largest first; sieve size the middle one.
+    assert!((r.principal_dimensions() - Vec3::new(a, b, c)).length() < 1e-12);
+    assert!(close(r.sieve_size(), b, 1e-12));
 }
 
 #[test]

@@ -48,7 +48,9 @@ fn mat3_array(py: Python<'_>, m: Mat3) -> Bound<'_, PyArray2<f64>> {
 /// (n, 3), ``faces`` (index arrays, counter-clockwise seen from outside), ``face_normals``
 /// (outward unit), ``face_offsets`` (face k: normal·x = offset), ``edges`` (m, 2), ``volume``,
 /// ``centroid``, ``inertia`` (3×3), ``principal_inertia`` ((3,) ascending moments, (3, 3) axes as
-/// columns, right-handed), ``surface_area``, ``size`` (volume-equivalent sphere diameter),
+/// columns, right-handed), ``principal_dimensions`` (extents along those axes, largest first),
+/// ``sieve_size`` (the second-largest of them), ``surface_area``, ``size`` (volume-equivalent
+/// sphere diameter),
 /// ``bounding_radius`` (largest vertex distance from the centroid), ``sphericity`` (Wadell,
 /// π^(1/3) (6V)^(2/3) / A). Methods: ``clip(normal, offset)`` -> the part with normal·x ≤ offset
 /// or None; ``transformed(quaternion_wxyz, translation)``; ``translated(t)``; ``scaled(f)``.
@@ -121,6 +123,18 @@ impl PyConvexPolyhedron {
     fn principal_inertia<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>) {
         let (m, axes) = self.inner.principal_inertia();
         (vec3_array(py, m), mat3_array(py, axes))
+    }
+
+    /// Extents along the principal axes, largest first (3,).
+    #[getter]
+    fn principal_dimensions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec3_array(py, self.inner.principal_dimensions())
+    }
+
+    /// Second-largest principal dimension (sieve size).
+    #[getter]
+    fn sieve_size(&self) -> f64 {
+        self.inner.sieve_size()
     }
 
     #[getter]

@@ -95,6 +95,28 @@ impl ConvexPolyhedron {
         (eig.eigenvalues, axes)
     }
 
+    /// Extents along the principal axes of inertia (max − min of the vertices' projections),
+    /// largest first: the principal dimensions L ≥ I ≥ S.
+    pub fn principal_dimensions(&self) -> Vec3 {
+        let (_, axes) = self.principal_inertia();
+        let extent = |a: Vec3| {
+            let (lo, hi) = self.vertices.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                let s = a.dot(*v);
+                (lo.min(s), hi.max(s))
+            });
+            hi - lo
+        };
+        let mut d = [extent(axes.x_axis), extent(axes.y_axis), extent(axes.z_axis)];
+        d.sort_by(|a, b| b.total_cmp(a));
+        Vec3::from_array(d)
+    }
+
+    /// Sieve size: the second-largest principal dimension (the spec's optional size measure,
+    /// roughly the square mesh a particle passes).
+    pub fn sieve_size(&self) -> f64 {
+        self.principal_dimensions().y
+    }
+
     /// Surface area A.
     pub fn surface_area(&self) -> f64 {
         self.mass().surface_area
