@@ -19,13 +19,7 @@ pub fn rocks_in_a_box(w: &mut World, n: usize, material: usize) {
     }
 }
 
-/// Measured 2.0 % (spec: 0.5 %), not dt-dependent (2.2 % with a third of the step): the wall
-/// contacts are power-consistent, the rock–rock narrow phase (EPA depth, force at the clipped
-/// face centre) is not, and sustained rock–rock contacts slowly pump energy (the 20 largest
-/// single-step changes make 0.3 J of the 6 J gained).
-/// Run with `cargo test --release -- --ignored` to see the figure.
 #[test]
-#[ignore = "fails at 2.0 % drift: rock-rock narrow phase not yet power-consistent"]
 fn elastic_frictionless_rocks_conserve_energy_over_one_second() {
     let mut w = awake_world(Vec3::new(0.0, 0.0, -9.81));
     let m = w.add_material(material(1.0, 0.0, 1e-3)).unwrap();

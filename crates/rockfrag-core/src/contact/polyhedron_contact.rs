@@ -8,13 +8,19 @@
 //! 3. Contact point, the centre of the overlap region: the face of either body best aligned
 //!    with n is the reference face, the other body's face most opposed to it the incident face;
 //!    the incident face is clipped by the reference face's side planes, and the point is the
-//!    depth-weighted centroid of the clipped points below the reference plane, moved back half
-//!    the mean depth (face-on-face contacts push at the middle of the overlap polygon, an edge
-//!    at the middle of its submerged part, a vertex at the vertex). With no clipped point
-//!    (edge crossing edge) it is the midpoint of the EPA witness points.
+//!    centroid of the clipped points below the reference plane weighted by w_k = (d_k/d_max)^7
+//!    (the weights of the p = 8 smooth maximum of `plane_contact`), moved back half the mean
+//!    depth. Face-on-face contacts push at the middle of the overlap polygon, an edge at the
+//!    middle of its submerged part, a vertex at the vertex; as soon as the faces tilt, the
+//!    point moves towards the deepest point, where the exact gradient of the EPA depth acts
+//!    (the EPA witness point alone conserves energy best, 0.09 % in the 100-rock test, but
+//!    spins a face-down cube landing on a block at 0.6 rad/s; linear depth weights spin it not
+//!    at all but drift 2 %; these weights: no spin and 0.38 %). With no clipped point (edge
+//!    crossing edge) it is the midpoint of the EPA witness points.
 //! The reference face is chosen by alignment, not by argument order, so swapping a and b gives
 //! the same point and the opposite normal.
 use super::clip::Polygon;
+use super::plane_contact::SMOOTH_MAX_EXPONENT;
 use super::narrow_phase::{ContactGeometry, PairCache, Placed};
 use crate::math::{Pose3, Vec3};
 use parry3d_f64::query::contact::contact_support_map_support_map_with_params;
@@ -65,7 +71,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
     }
 }
 
-/// Depth-weighted centre of the incident face clipped by the reference face (module doc, 3).
+/// Weighted centre of the incident face clipped by the reference face (module doc, 3).
 fn clipped_centre(a: Placed, b: Placed, normal: Vec3) -> Option<Vec3> {
     let (fa, align_a) = a.shape.most_aligned_face(a.orientation.inverse() * normal);
     let (fb, align_b) = b.shape.most_aligned_face(b.orientation.inverse() * -normal);
@@ -93,16 +99,18 @@ fn clipped_centre(a: Placed, b: Placed, normal: Vec3) -> Option<Vec3> {
             return None;
         }
     }
-    let (mut weight, mut weighted, mut depth2) = (0.0, Vec3::ZERO, 0.0);
+    let deepest = polygon.points().iter().map(|&p| ref_offset - ref_normal.dot(p)).fold(0.0, f64::max);
+    let (mut weight, mut weighted, mut depth_w) = (0.0, Vec3::ZERO, 0.0);
     for &p in polygon.points() {
         let depth = ref_offset - ref_normal.dot(p);
         if depth > 0.0 {
-            weight += depth;
-            weighted += p * depth;
-            depth2 += depth * depth;
+            let w = (depth / deepest).powi(SMOOTH_MAX_EXPONENT - 1);
+            weight += w;
+            weighted += p * w;
+            depth_w += w * depth;
         }
     }
-    (weight > 0.0).then(|| weighted / weight + ref_normal * (0.5 * depth2 / weight))
+    (weight > 0.0).then(|| weighted / weight + ref_normal * (0.5 * depth_w / weight))
 }
 
 #[cfg(test)]
