@@ -5,6 +5,8 @@ Sub-packages: ``rockfrag.geometry`` (convex polyhedra, rock shapes, tessellation
 """
 from rockfrag._core import __version__
 from rockfrag.config import load_scenario
+from rockfrag.bed import Bed, deposit_bed
 from rockfrag.material import Material
+from rockfrag.simulation import Simulation, VtkSeries
 
-__all__ = ["__version__", "Material", "load_scenario"]
+__all__ = ["__version__", "Bed", "Material", "Simulation", "VtkSeries", "deposit_bed", "load_scenario"]

@@ -17,4 +17,5 @@ pub mod dynamics;
 pub mod geometry;
 pub mod material;
 pub mod rng;
+pub mod scenario;
 pub mod simulation;

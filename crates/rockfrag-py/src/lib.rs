@@ -2,9 +2,11 @@
 //! One file per core layer, each with a `register` function.
 use pyo3::prelude::*;
 
+mod arrays;
 mod breakage;
 mod geometry;
 mod material;
+mod scenario;
 mod simulation;
 
 /// The compiled core of rockfrag.
@@ -14,6 +16,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     material::register(m)?;
     geometry::register(m)?;
     simulation::register(m)?;
+    scenario::register(m)?;
     breakage::register(m)?;
     Ok(())
 }

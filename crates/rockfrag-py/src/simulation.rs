@@ -1,7 +1,261 @@
-//! Python bindings of the core's `simulation` layer.
+//! Python bindings of the core's `Simulation` (the `World` of rigid polyhedra and walls).
+//! Numpy in and out; the GIL is released while the engine steps.
+use crate::material::PyMaterial;
+use crate::arrays::{rows, value_error};
+use crate::geometry::{vec3_rows, PyConvexPolyhedron};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray2, ToPyArray};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rockfrag_core::dynamics::{BodyDesc, Contactee, SleepSettings, TimeStep, World};
+use rockfrag_core::geometry::ConvexPolyhedron;
+use rockfrag_core::material::Material;
+use rockfrag_core::math::{Rot3, Vec3};
+use rockfrag_core::simulation::Simulation;
 
-/// Add this layer's classes and functions to `rockfrag._core`.
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
-    Ok(())
+/// Unit quaternion from (w, x, y, z); ValueError if it is not finite or (near) zero.
+pub fn quaternion(q: [f64; 4], what: &str) -> PyResult<Rot3> {
+    let quat = Rot3::from_xyzw(q[1], q[2], q[3], q[0]);
+    let norm = quat.length();
+    if !norm.is_finite() || norm < 1e-12 {
+        return Err(PyValueError::new_err(format!("{what} = {q:?} is not allowed: must be a non-zero quaternion (w, x, y, z)")));
+    }
+    Ok(quat / norm)
+}
+
+fn vec3(v: [f64; 3]) -> Vec3 {
+    Vec3::new(v[0], v[1], v[2])
+}
+
+/// A DEM simulation of rigid convex polyhedra and planar walls (the Rust `Simulation`).
+#[pyclass(name = "Simulation", module = "rockfrag._core")]
+pub struct PySimulation {
+    sim: Simulation,
+    /// Materials added so far; index = the engine's material id.
+    materials: Vec<Material>,
+}
+
+impl PySimulation {
+    /// The engine's id of `material`, adding it on first use.
+    fn material_id(&mut self, material: &PyMaterial) -> PyResult<usize> {
+        if let Some(i) = self.materials.iter().position(|m| *m == material.inner) {
+            return Ok(i);
+        }
+        let id = self.sim.world.add_material(material.inner.clone()).map_err(value_error)?;
+        self.materials.push(material.inner.clone());
+        debug_assert_eq!(id + 1, self.materials.len());
+        Ok(id)
+    }
+}
+
+#[pymethods]
+impl PySimulation {
+    #[new]
+    #[pyo3(signature = (gravity = [0.0, 0.0, -9.81], dt = None, time_step_safety = None))]
+    fn new(gravity: [f64; 3], dt: Option<f64>, time_step_safety: Option<f64>) -> PyResult<Self> {
+        let mut sim = Simulation::new(World::new(vec3(gravity)));
+        let step = match (dt, time_step_safety) {
+            (Some(_), Some(_)) => return Err(PyValueError::new_err("give dt or time_step_safety, not both")),
+            (Some(dt), None) => Some(TimeStep::Fixed(dt)),
+            (None, Some(safety)) => Some(TimeStep::Auto { safety }),
+            (None, None) => None,
+        };
+        if let Some(step) = step {
+            sim.world.set_time_step(step).map_err(value_error)?;
+        }
+        Ok(PySimulation { sim, materials: Vec::new() })
+    }
+
+    /// Add a rigid body; `shape` is a ConvexPolyhedron or an (n, 3) array of points (their
+    /// convex hull), in any frame: the engine puts the centroid at `position`. Returns its id.
+    #[pyo3(signature = (shape, material, position, orientation = [1.0, 0.0, 0.0, 0.0], velocity = [0.0; 3], angular_velocity = [0.0; 3], fixed = false, breakable = false))]
+    #[allow(clippy::too_many_arguments)]
+    fn add_body(
+        &mut self,
+        shape: &Bound<'_, PyAny>,
+        material: &PyMaterial,
+        position: [f64; 3],
+        orientation: [f64; 4],
+        velocity: [f64; 3],
+        angular_velocity: [f64; 3],
+        fixed: bool,
+        breakable: bool,
+    ) -> PyResult<u64> {
+        let shape = match shape.cast::<PyConvexPolyhedron>() {
+            Ok(poly) => poly.get().inner.clone(),
+            Err(_) => {
+                let points: PyReadonlyArray2<'_, f64> = shape.extract().map_err(|_| {
+                    PyValueError::new_err("shape must be a ConvexPolyhedron or an (n, 3) array of points")
+                })?;
+                ConvexPolyhedron::from_points(&vec3_rows("shape", &points)?).map_err(value_error)?
+            }
+        };
+        let material = self.material_id(material)?;
+        let desc = BodyDesc {
+            shape,
+            material,
+            position: vec3(position),
+            orientation: quaternion(orientation, "orientation")?,
+            velocity: vec3(velocity),
+            angular_velocity: vec3(angular_velocity),
+            fixed,
+            breakable,
+        };
+        self.sim.world.add_body(desc).map_err(value_error)
+    }
+
+    /// Add the rigid plane through `point` with outward (into the domain) `normal`; returns its index.
+    fn add_plane(&mut self, point: [f64; 3], normal: [f64; 3], material: &PyMaterial) -> PyResult<usize> {
+        let material = self.material_id(material)?;
+        Ok(self.sim.world.add_plane(vec3(point), vec3(normal), material))
+    }
+
+    /// Add a box of five walls: floor z = 0, sides at x = ±length/2, y = ±width/2.
+    fn add_box(&mut self, length: f64, width: f64, height: f64, material: &PyMaterial) -> PyResult<()> {
+        let material = self.material_id(material)?;
+        self.sim.world.add_box(length, width, height, material);
+        Ok(())
+    }
+
+    /// Take `n` steps (the GIL is released meanwhile). An engine failure (e.g. instability)
+    /// raises ValueError; the state before the failing step is kept.
+    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+        let sim = &mut self.sim;
+        py.detach(|| sim.step(n as usize)).map_err(value_error)
+    }
+
+    /// Whether slow bodies are put to sleep (the engine's default: on).
+    #[getter]
+    fn get_sleep(&self) -> bool {
+        self.sim.world.sleep_settings().enabled
+    }
+
+    #[setter]
+    fn set_sleep(&mut self, enabled: bool) {
+        let settings = self.sim.world.sleep_settings();
+        self.sim.world.set_sleep(SleepSettings { enabled, ..settings });
+    }
+
+    #[getter]
+    fn time(&self) -> f64 {
+        self.sim.world.time()
+    }
+
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.sim.world.dt()
+    }
+
+    #[getter]
+    fn body_ids<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
+        self.sim.world.body_ids().to_pyarray(py)
+    }
+
+    #[getter]
+    fn positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        rows(py, self.sim.world.positions().iter().map(|v| v.to_array()))
+    }
+
+    #[getter]
+    fn velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        rows(py, self.sim.world.velocities().iter().map(|v| v.to_array()))
+    }
+
+    #[getter]
+    fn angular_velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        rows(py, self.sim.world.angular_velocities().iter().map(|v| v.to_array()))
+    }
+
+    /// Body-to-world unit quaternions, (N, 4) as (w, x, y, z).
+    #[getter]
+    fn orientations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        rows(py, self.sim.world.orientations().iter().map(|q| [q.w, q.x, q.y, q.z]))
+    }
+
+    #[getter]
+    fn masses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.sim.world.masses().to_pyarray(py)
+    }
+
+    #[getter]
+    fn sizes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.sim.world.sizes().to_pyarray(py)
+    }
+
+    /// The energy balance (J): kinetic_translational, kinetic_rotational, potential, elastic,
+    /// dissipated_normal, dissipated_friction, total.
+    fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let e = self.sim.world.energy();
+        let d = PyDict::new(py);
+        d.set_item("kinetic_translational", e.kinetic_translational)?;
+        d.set_item("kinetic_rotational", e.kinetic_rotational)?;
+        d.set_item("potential", e.potential)?;
+        d.set_item("elastic", e.elastic)?;
+        d.set_item("dissipated_normal", e.dissipated_normal)?;
+        d.set_item("dissipated_friction", e.dissipated_friction)?;
+        d.set_item("total", e.total())?;
+        Ok(d)
+    }
+
+    /// Current contacts as arrays: `pairs` (M, 2) int64 body ids (b = -1 for a wall), `walls`
+    /// (M,) wall index or -1, `points`, `normals` (M, 3), `overlaps` (M,), `normal_forces` (M,)
+    /// (N, ≥ 0), `tangential_forces` (M, 3), `forces` (M, 3) total force on body a.
+    fn contacts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let contacts = self.sim.world.contacts();
+        let mut pairs = Vec::with_capacity(contacts.len());
+        let mut walls = Vec::with_capacity(contacts.len());
+        for c in &contacts {
+            let (b, wall) = match c.b {
+                Contactee::Body(id) => (id as i64, -1i64),
+                Contactee::Wall(w) => (-1, w as i64),
+            };
+            pairs.push([c.a as i64, b]);
+            walls.push(wall);
+        }
+        let d = PyDict::new(py);
+        d.set_item("pairs", rows(py, pairs))?;
+        d.set_item("walls", walls.to_pyarray(py))?;
+        d.set_item("points", rows(py, contacts.iter().map(|c| c.point.to_array())))?;
+        d.set_item("normals", rows(py, contacts.iter().map(|c| c.normal.to_array())))?;
+        d.set_item("overlaps", contacts.iter().map(|c| c.overlap).collect::<Vec<_>>().to_pyarray(py))?;
+        d.set_item("normal_forces", contacts.iter().map(|c| c.normal_force).collect::<Vec<_>>().to_pyarray(py))?;
+        d.set_item("tangential_forces", rows(py, contacts.iter().map(|c| c.tangential_force.to_array())))?;
+        d.set_item(
+            "forces",
+            rows(py, contacts.iter().map(|c| (c.normal * c.normal_force + c.tangential_force).to_array())),
+        )?;
+        d.set_item("loading_work", contacts.iter().map(|c| c.loading_work).collect::<Vec<_>>().to_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// Every body's shape in the world frame: (vertices (n_i, 3) list, faces list of index lists).
+    fn world_shapes<'py>(&self, py: Python<'py>) -> PyResult<(Vec<Bound<'py, PyArray2<f64>>>, Vec<Vec<Vec<u32>>>)> {
+        let world = &self.sim.world;
+        let mut vertices = Vec::new();
+        let mut faces = Vec::new();
+        for &id in world.body_ids() {
+            let shape = world.world_shape(id).expect("a listed body id exists");
+            vertices.push(rows(py, shape.vertices().iter().map(|v| v.to_array())));
+            faces.push(shape.faces().to_vec());
+        }
+        Ok((vertices, faces))
+    }
+
+    /// Wall-clock seconds spent so far per phase of the step (broad_phase, narrow_phase, laws,
+    /// integration) and the number of steps they cover.
+    fn timings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let t = self.sim.world.timings();
+        let d = PyDict::new(py);
+        d.set_item("steps", t.steps)?;
+        d.set_item("broad_phase", t.broad_phase)?;
+        d.set_item("narrow_phase", t.narrow_phase)?;
+        d.set_item("laws", t.laws)?;
+        d.set_item("integration", t.integration)?;
+        Ok(d)
+    }
+}
+
+/// Add `Simulation` to `rockfrag._core`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PySimulation>()
 }

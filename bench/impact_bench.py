@@ -1,0 +1,102 @@
+"""Impact benchmark (issue #3): a 1 m rock hits a settled bed of 2000 rocks at 14.0 m/s.
+
+    .venv/bin/python bench/impact_bench.py --threads N --duration SECONDS
+
+Scenario (the same as ../shared/bench-peers/ for LIGGGHTS and Yade): a bed of 2000 ore rocks
+of size d = 0.2 m settled in a 2 m x 2 m box (deposited on the first run, then read from the
+cache dir), a D = 1 m ore rock placed centred above it with its lowest point 5 mm above the
+highest bed point, moving down at v = sqrt(2 g h) = 14.007 m/s (h = 10 m). Fixed dt = 1e-5 s
+with stiffness_scale f_s = 0.1 (K_p = f_s E L; the engine refuses a dt above its stability
+bound), no breakage. Only the impact run is timed. Prints the bodies, steps, wall time,
+particle-steps/s and the time per step split by phase; the last line is one JSON object.
+Wall-clock figures on a shared 2-core machine are noisy.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _parse(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--threads", type=int, default=1, help="rayon threads (default 1)")
+    p.add_argument("--duration", type=float, default=0.2, help="simulated impact time, s (default 0.2)")
+    p.add_argument("--bed-count", type=int, default=2000, help="rocks in the bed (default 2000)")
+    p.add_argument("--stiffness-scale", type=float, default=0.1, help="f_s of every contact (default 0.1)")
+    p.add_argument("--dt", type=float, default=1e-5, help="fixed time step, s (default 1e-5)")
+    p.add_argument("--seed", type=int, default=1, help="bed and block seed (default 1)")
+    p.add_argument("--no-sleep", action="store_true", help="integrate every body every step "
+                   "(default: the engine's sleeping of bodies at rest is on)")
+    p.add_argument("--cache-dir", default=str(ROOT / ".cache" / "beds"), help="settled bed cache")
+    args = p.parse_args(argv)
+    if args.threads < 1:
+        p.error(f"--threads {args.threads}: must be >= 1")
+    if not args.duration > 0:
+        p.error(f"--duration {args.duration}: must be > 0")
+    return args
+
+
+def _deposit_progress(state: dict) -> None:
+    if state["steps"] % 5000 == 0:
+        print(f"  deposit {state['stage']:8s} f_s={state['stiffness_scale']:.0e} t={state['time']:7.3f} s "
+              f"steps={state['steps']:7d} KE/PE={state['kinetic_ratio']:.2e} vmax={state['max_speed']:.2e} m/s",
+              file=sys.stderr, flush=True)
+
+
+def main(argv=None) -> int:
+    args = _parse(argv)
+    os.environ["RAYON_NUM_THREADS"] = str(args.threads)  # before the engine's thread pool starts
+    import numpy as np
+    import rockfrag
+    from rockfrag.geometry import random_rock
+
+    ore = rockfrag.Material.ore().replace(stiffness_scale=args.stiffness_scale)
+    t0 = time.perf_counter()
+    # One stiffening step from the soft deposition (f_s = 1e-3) straight to the bench's f_s.
+    bed = rockfrag.deposit_bed(args.bed_count, 0.2, 2.0, 2.0, ore, args.seed, cache_dir=args.cache_dir,
+                               settings={"stiffening_factor": 100.0}, progress=_deposit_progress)
+    bed_s = time.perf_counter() - t0
+    sim = rockfrag.Simulation(dt=args.dt)
+    sim.sleep = not args.no_sleep
+    sim.add_bed(bed, wall_height=bed.height + 2.0)
+    block = random_rock(1.0, args.seed + 1_000_003)  # centroid at the origin, unrotated
+    gap = 0.005
+    z = bed.height + gap - np.asarray(block.vertices)[:, 2].min()
+    v_imp = math.sqrt(2 * 9.81 * 10.0)
+    sim.add_body(block, ore, position=(0.0, 0.0, z), velocity=(0.0, 0.0, -v_imp))
+    bodies = len(sim.body_ids)
+    steps = int(round(args.duration / sim.dt))
+    before = sim.timings()
+    t0 = time.perf_counter()
+    sim.step(steps)
+    wall = time.perf_counter() - t0
+    after = sim.timings()
+    phases = {k: (after[k] - before.get(k, 0.0)) / steps for k in after}
+    rate = bodies * steps / wall
+    e = sim.energy()
+    block_z, block_vz = sim.positions[-1, 2], sim.velocities[-1, 2]
+    print(f"bed: {bed.count} rocks, height {bed.height:.3f} m, packing fraction {bed.packing_fraction:.3f} "
+          f"({'cached' if bed_s < 5 else 'deposited'} in {bed_s:.1f} s)")
+    print(f"bodies {bodies}, steps {steps} (dt {sim.dt:g} s, {args.duration:g} s simulated), threads {args.threads}, "
+          f"sleeping {'off' if args.no_sleep else 'on'}")
+    print(f"wall {wall:.2f} s, {rate:.3e} particle-steps/s, {1e6 * wall / steps:.1f} us/step")
+    print("per step: " + ", ".join(f"{k} {1e6 * v:.1f} us" for k, v in phases.items()))
+    print(f"block at z = {block_z:.4f} m, vz = {block_vz:.3f} m/s; contacts {len(sim.contacts()['overlaps'])}; "
+          f"energy total {e['total']:.6e} J")
+    print(json.dumps({"bodies": bodies, "steps": steps, "threads": args.threads, "wall_s": wall,
+                      "particle_steps_per_s": rate, "dt": sim.dt, "duration": args.duration,
+                      "stiffness_scale": args.stiffness_scale, "sleep": not args.no_sleep,
+                      "phase_us_per_step": {k: 1e6 * v for k, v in phases.items()},
+                      "block_z_end": float(block_z), "block_vz_end": float(block_vz)}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,491 @@
+//! Bed deposition (spec §1.2): N rocks of size d dropped into a box and run until at rest.
+//!
+//! How it is made fast (each step is a setting of [`DepositSettings`]):
+//! 1. Compact start: the rocks' bounding spheres sit on a body-centred cubic lattice
+//!    ([`super::lattice`]) with a small clearance, 1/√2 of the height of a cubic stack, each
+//!    jittered inside its free space (no overlap, no symmetric columns).
+//! 2. Soft springs while only bed rocks exist: the rocks fall and settle with the stiffness
+//!    scale f_s,soft (default 1e-3). The stable step dt = c·√(m/K) grows as 1/√f_s, so 1e-3
+//!    gives a ≈ 30× larger step than f_s = 1. The impact energy of a collision does not depend
+//!    on stiffness (spec §3); only the final overlaps do, and those are redone in step 4.
+//! 3. Temporary numerical damping: undamped free fall until the highest rock could have
+//!    reached the floor (t = √(2 z_top / g)), then the engine's mass-proportional damping
+//!    (rate c = 20/s: kinetic energy decays as exp(−2ct), 1e-6 in 0.35 s) drains the energy
+//!    left in the pile. The energy it removes is booked by the engine's energy
+//!    balance (reported per stage); it is switched off before the bed is returned, so it is
+//!    never active during an impact. A damped bed creeps at v ≤ F_unbalanced/(m·c) and
+//!    could pass the speed test unbalanced, so the last stage ends with a "hold": the bed is
+//!    rebuilt at rest in a fresh world (no contact history, exactly as a loaded bed file),
+//!    damping and sleeping off, and no rock may move more than `hold_displacement` (1e-3 d)
+//!    in `hold_time` (0.1 s); if one does, the bed is damped again ("relax") and the hold
+//!    retried. The bed returned is the state a hold started from and passed.
+//! 4. Stiffening: the bed is rebuilt with f_s multiplied by `stiffening_factor` (default 10)
+//!    and relaxed (damped) until at rest, repeatedly, until the material's own f_s: the
+//!    overlaps shrink to those of the final stiffness without a violent jump.
+//! 5. The last stage, at the material's f_s, is elastic (ε = 1, so K_nu = K_nl): its contact
+//!    forces are then those of the loading line, F = K·δ, which is what a new simulation
+//!    rebuilds from the overlaps when the bed is loaded (the bed file keeps no contact
+//!    history), so a loaded bed starts in equilibrium instead of jumping. When the soft f_s
+//!    already is the material's, this is an extra elastic stage at the same f_s.
+//!
+//! At rest means: kinetic energy ≤ `kinetic_tolerance` × the bed's potential energy scale
+//! Σ m_i g z_i, and the largest surface speed |v_i| + |ω_i| r_i ≤ `max_speed` (spec §1.2).
+//! Checked every `check_every` steps, so the result depends only on the inputs and the seed.
+use super::bed::{Bed, BedRock};
+use super::lattice::bcc_sites;
+use crate::dynamics::{BodyDesc, SleepSettings, TimeStep, World};
+use crate::geometry::{random_rock, ConvexPolyhedron, RockParams};
+use crate::material::Material;
+use crate::math::{Rot3, Vec3};
+use crate::rng::stream;
+use rand::RngExt;
+use std::f64::consts::TAU;
+use std::time::Instant;
+
+/// Holds tried before the deposition gives up on the bed staying still undamped.
+const MAX_HOLD_ATTEMPTS: usize = 20;
+
+/// What a bed is made of: with the seed, this identifies a bed (the cache key).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BedSpec {
+    /// Number of rocks N.
+    pub count: usize,
+    /// Rock size d, the volume-equivalent diameter (m).
+    pub particle_size: f64,
+    /// Box length along x (m).
+    pub length: f64,
+    /// Box width along y (m).
+    pub width: f64,
+    /// Rock material; its stiffness scale is the one of the settled bed.
+    pub material: Material,
+    /// Material of the box walls.
+    pub wall_material: Material,
+    /// Shape parameters of the rocks (spec §2).
+    pub rock: RockParams,
+    /// Gravitational acceleration g (m/s², acting along −z).
+    pub gravity: f64,
+    /// Seed of the streams "bed-shape", "bed-orientation" and "bed-position".
+    pub seed: u64,
+}
+
+/// How the bed is settled (see the module documentation for each speed-up).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DepositSettings {
+    /// Stiffness scale f_s while the rocks fall and first settle (≤ the material's).
+    pub soft_stiffness_scale: f64,
+    /// Factor by which f_s grows from one stiffening stage to the next (> 1).
+    pub stiffening_factor: f64,
+    /// Rate c (1/s) of the engine's temporary mass-proportional damping while the fallen rocks
+    /// settle (v and L decay as exp(−c t); a rock sliding into place creeps at most at g/c).
+    pub damping: f64,
+    /// Damping rate (1/s) in the stiffening stages, where only elastic vibration is left.
+    pub stiffen_damping: f64,
+    /// Safety factor c of the automatic time step dt = c·√(m_min / K_max).
+    pub time_step_safety: f64,
+    /// At rest: kinetic energy / Σ m g z below this.
+    pub kinetic_tolerance: f64,
+    /// At rest: largest surface speed |v| + |ω| r below this (m/s).
+    pub max_speed: f64,
+    /// Clearance between the rocks' bounding spheres on the start lattice, relative to their
+    /// diameter (≥ 0).
+    pub clearance: f64,
+    /// Undamped time the bed, rebuilt without contact history, must hold still at the end
+    /// (s): a bed kept still only by the damping creeps at (unbalanced force)/(m·c).
+    pub hold_time: f64,
+    /// Largest displacement of a rock during the hold, in particle sizes (0.1 s and 1e-3 d
+    /// reject unbalanced accelerations above ≈ 0.004 g for d = 0.2 m).
+    pub hold_displacement: f64,
+    /// Steps between two rest checks (and progress reports).
+    pub check_every: usize,
+    /// Simulated time after which a stage that is not at rest is an error (s).
+    pub max_stage_time: f64,
+}
+
+impl Default for DepositSettings {
+    fn default() -> Self {
+        DepositSettings {
+            soft_stiffness_scale: 1e-3,
+            stiffening_factor: 10.0,
+            damping: 5.0,
+            stiffen_damping: 20.0,
+            time_step_safety: 0.2,
+            kinetic_tolerance: 1e-6,
+            max_speed: 5e-3,
+            clearance: 0.02,
+            hold_time: 0.1,
+            hold_displacement: 1e-3,
+            check_every: 100,
+            max_stage_time: 20.0,
+        }
+    }
+}
+
+impl DepositSettings {
+    /// Check every setting; the error names it, its value and what is allowed.
+    pub fn validate(&self) -> Result<(), String> {
+        let checks = [
+            ("soft_stiffness_scale", self.soft_stiffness_scale, self.soft_stiffness_scale > 0.0 && self.soft_stiffness_scale <= 1.0, "in (0, 1]"),
+            ("stiffening_factor", self.stiffening_factor, self.stiffening_factor > 1.0, "> 1"),
+            ("damping", self.damping, self.damping >= 0.0, ">= 0 1/s"),
+            ("stiffen_damping", self.stiffen_damping, self.stiffen_damping >= 0.0, ">= 0 1/s"),
+            ("time_step_safety", self.time_step_safety, self.time_step_safety > 0.0 && self.time_step_safety <= 1.0, "in (0, 1]"),
+            ("kinetic_tolerance", self.kinetic_tolerance, self.kinetic_tolerance > 0.0, "> 0"),
+            ("max_speed", self.max_speed, self.max_speed > 0.0, "> 0 m/s"),
+            ("clearance", self.clearance, self.clearance >= 0.0, ">= 0"),
+            ("hold_time", self.hold_time, self.hold_time >= 0.0, ">= 0 s"),
+            ("hold_displacement", self.hold_displacement, self.hold_displacement > 0.0, "> 0"),
+            ("check_every", self.check_every as f64, self.check_every >= 1, ">= 1"),
+            ("max_stage_time", self.max_stage_time, self.max_stage_time > 0.0, "> 0 s"),
+        ];
+        for (name, value, ok, allowed) in checks {
+            if !(ok && value.is_finite()) {
+                return Err(format!("deposit.{name} = {value} is not allowed: must be {allowed}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Reported every `check_every` steps while depositing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DepositProgress {
+    /// "fall", "settle", "stiffen", "relax" or "hold".
+    pub stage: &'static str,
+    /// Stiffness scale f_s of the stage.
+    pub stiffness_scale: f64,
+    /// Simulated time within the stage (s).
+    pub time: f64,
+    /// Steps so far, all stages.
+    pub steps: u64,
+    /// Kinetic energy / Σ m g z.
+    pub kinetic_ratio: f64,
+    /// Largest surface speed (m/s).
+    pub max_speed: f64,
+}
+
+/// What one stage did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StageReport {
+    /// "fall", "settle", "stiffen", "relax" or "hold".
+    pub stage: &'static str,
+    /// Stiffness scale f_s of the stage.
+    pub stiffness_scale: f64,
+    /// Time step (s).
+    pub dt: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Wall-clock time (s).
+    pub wall_s: f64,
+    /// Kinetic energy / Σ m g z at the end.
+    pub kinetic_ratio: f64,
+    /// Largest surface speed at the end (m/s).
+    pub max_speed: f64,
+    /// Largest displacement of a rock over the stage (m).
+    pub displacement: f64,
+    /// Energy removed by the numerical damping (and by bodies put to sleep) in this stage, as
+    /// booked by the engine's energy balance (`dissipated_numerical`, J).
+    pub damping_energy: f64,
+}
+
+/// A settled bed and how it was settled.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Deposit {
+    /// The settled bed.
+    pub bed: Bed,
+    /// One entry per stage, in order.
+    pub stages: Vec<StageReport>,
+}
+
+/// Called with each progress report; an `Err` aborts the deposition with that message.
+pub type Progress<'a> = &'a mut dyn FnMut(&DepositProgress) -> Result<(), String>;
+
+/// Deposit `spec.count` rocks and run until at rest (see the module documentation).
+/// Same spec and settings -> bit-identical bed, whatever the number of threads.
+pub fn deposit_bed(spec: &BedSpec, settings: &DepositSettings, progress: Progress) -> Result<Deposit, String> {
+    validate_spec(spec)?;
+    settings.validate()?;
+    let start = initial_rocks(spec, settings)?;
+    let mut rocks = start.rocks;
+    let mut velocities = vec![(Vec3::ZERO, Vec3::ZERO); rocks.len()];
+    let radii: Vec<f64> = rocks.iter().map(|r| r.shape.bounding_radius()).collect();
+    let target = spec.material.stiffness_scale;
+    let soft = settings.soft_stiffness_scale.min(target);
+    let mut stages = Vec::new();
+    let mut steps = 0u64;
+    // (stage, f_s, elastic): fall and settle soft, stiffen up to the target, the last one elastic.
+    let mut plan = vec![("settle", soft, soft == target)];
+    let mut f = soft;
+    while f < target {
+        f = (f * settings.stiffening_factor).min(target);
+        plan.push(("stiffen", f, f == target));
+    }
+    if soft == target {
+        plan[0].2 = false;
+        plan.push(("stiffen", target, true));
+    }
+    let last = plan.len() - 1;
+    for (k, (name, stiffness, elastic)) in plan.into_iter().enumerate() {
+        let mut world = build_world(spec, stiffness / target, elastic, start.wall_height, &rocks, &velocities, settings)?;
+        let mut stage = StageRun { world: &mut world, radii: &radii, g: spec.gravity, stiffness, steps: &mut steps };
+        if stages.is_empty() {
+            let fall_time = (2.0 * start.top / spec.gravity).sqrt();
+            stages.push(stage.run("fall", settings, progress, &mut |m| m.time >= fall_time)?);
+        }
+        stage.world.set_numerical_damping(if name == "settle" { settings.damping } else { settings.stiffen_damping });
+        stages.push(stage.run(name, settings, progress, &mut |m| m.at_rest)?);
+        rocks = read_rocks(&world)?;
+        velocities = world.velocities().iter().copied().zip(world.angular_velocities().iter().copied()).collect();
+        if k == last {
+            hold(spec, settings, start.wall_height, stiffness, &radii, &mut rocks, &mut stages, &mut steps, progress)?;
+        }
+    }
+    let bed = Bed { length: spec.length, width: spec.width, particle_size: spec.particle_size, rocks };
+    Ok(Deposit { bed, stages })
+}
+
+/// The hold test of the last stage: the bed, rebuilt at rest in a fresh world (no contact
+/// history, as a loaded bed file is), undamped and with sleeping off, must keep every rock
+/// within `hold_displacement`·d of its place for `hold_time`. The rebuild rings elastically
+/// (the tangential springs restart from zero) at speeds ~ g·√(m/K) but goes nowhere; a rock
+/// with an unbalanced acceleration a moves a·t²/2 and fails. If it does not, it is damped in that world until at rest and tried
+/// again. The bed kept is the state at the start of the hold that passed.
+#[allow(clippy::too_many_arguments)]
+fn hold(
+    spec: &BedSpec,
+    settings: &DepositSettings,
+    wall_height: f64,
+    stiffness: f64,
+    radii: &[f64],
+    rocks: &mut Vec<BedRock>,
+    stages: &mut Vec<StageReport>,
+    steps: &mut u64,
+    progress: Progress,
+) -> Result<(), String> {
+    let soften = stiffness / spec.material.stiffness_scale;
+    let (duration, creep) = (settings.hold_time, settings.hold_displacement * spec.particle_size);
+    let at_rest = vec![(Vec3::ZERO, Vec3::ZERO); rocks.len()];
+    for _ in 0..MAX_HOLD_ATTEMPTS {
+        let mut world = build_world(spec, soften, true, wall_height, rocks, &at_rest, settings)?;
+        world.set_sleep(SleepSettings { enabled: false, ..world.sleep_settings() });
+        let mut stage = StageRun { world: &mut world, radii, g: spec.gravity, stiffness, steps: &mut *steps };
+        let report = stage.run("hold", settings, progress, &mut |m| m.displacement > creep || m.time >= duration)?;
+        let held = report.displacement <= creep;
+        stages.push(report);
+        if held {
+            return Ok(());
+        }
+        stage.world.set_numerical_damping(settings.stiffen_damping);
+        stages.push(stage.run("relax", settings, progress, &mut |m| m.at_rest)?);
+        *rocks = read_rocks(&world)?;
+    }
+    Err(format!(
+        "bed deposition: in {MAX_HOLD_ATTEMPTS} tries the bed did not stay within deposit.hold_displacement = {} \
+         particle sizes for deposit.hold_time = {duration} s undamped",
+        settings.hold_displacement
+    ))
+}
+
+fn validate_spec(spec: &BedSpec) -> Result<(), String> {
+    let checks = [
+        ("count", spec.count as f64, spec.count >= 1, ">= 1"),
+        ("particle_size", spec.particle_size, spec.particle_size > 0.0, "> 0 m"),
+        ("length", spec.length, spec.length > 0.0, "> 0 m"),
+        ("width", spec.width, spec.width > 0.0, "> 0 m"),
+        ("gravity", spec.gravity, spec.gravity > 0.0, "> 0 m/s²"),
+    ];
+    for (name, value, ok, allowed) in checks {
+        if !(ok && value.is_finite()) {
+            return Err(format!("bed.{name} = {value} is not allowed: must be {allowed}"));
+        }
+    }
+    spec.material.validate()?;
+    spec.wall_material.validate().map_err(|e| e.replacen("material.", "wall_material.", 1))
+}
+
+/// The rocks on their start lattice, the top of the highest one and the wall height.
+struct Start {
+    rocks: Vec<BedRock>,
+    top: f64,
+    wall_height: f64,
+}
+
+/// Random shapes ("bed-shape"), uniform random orientations ("bed-orientation") and lattice
+/// sites jittered inside each rock's free space ("bed-position"), rock i from stream id i.
+fn initial_rocks(spec: &BedSpec, settings: &DepositSettings) -> Result<Start, String> {
+    let shapes = (0..spec.count as u64)
+        .map(|i| {
+            let shape_seed: u64 = stream(spec.seed, "bed-shape", i).random();
+            random_rock(spec.particle_size, shape_seed, &spec.rock).map_err(|e| format!("bed rock {i}: {e}"))
+        })
+        .collect::<Result<Vec<ConvexPolyhedron>, String>>()?;
+    let r_max = shapes.iter().map(|s| s.bounding_radius()).fold(0.0, f64::max);
+    let spacing = 2.0 * r_max * (1.0 + settings.clearance);
+    let sites = bcc_sites(spec.count, spacing, spec.length, spec.width)?;
+    let rocks: Vec<BedRock> = shapes
+        .into_iter()
+        .zip(&sites)
+        .enumerate()
+        .map(|(i, (shape, &site))| {
+            let orientation = uniform_rotation(&mut stream(spec.seed, "bed-orientation", i as u64));
+            // Inside the cube inscribed in the ball of radius s/2 − r_i the bounding sphere
+            // stays clear of the walls and of every other site's free ball.
+            let half = (0.5 * spacing - shape.bounding_radius()) / 3f64.sqrt();
+            let mut rng = stream(spec.seed, "bed-position", i as u64);
+            let jitter = Vec3::new(rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0));
+            let centroid = shape.centroid();
+            BedRock { shape: shape.translated(-centroid), position: site + jitter * half, orientation }
+        })
+        .collect();
+    let top = sites.iter().map(|p| p.z).fold(0.0, f64::max) + 0.5 * spacing;
+    Ok(Start { rocks, top, wall_height: top + spacing })
+}
+
+/// Uniformly distributed rotation (Shoemake 1992, "Uniform random rotations", Graphics Gems III).
+fn uniform_rotation(rng: &mut impl rand::Rng) -> Rot3 {
+    let (u1, u2, u3): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    Rot3::from_xyzw(a * (TAU * u2).sin(), a * (TAU * u2).cos(), b * (TAU * u3).sin(), b * (TAU * u3).cos())
+}
+
+/// A world with the box and the rocks, both materials' stiffness scales multiplied by `soften`
+/// and, if `elastic`, their restitution set to 1.
+fn build_world(
+    spec: &BedSpec,
+    soften: f64,
+    elastic: bool,
+    wall_height: f64,
+    rocks: &[BedRock],
+    velocities: &[(Vec3, Vec3)],
+    settings: &DepositSettings,
+) -> Result<World, String> {
+    let mut world = World::new(Vec3::new(0.0, 0.0, -spec.gravity));
+    let stage_material = |m: &Material| Material {
+        stiffness_scale: m.stiffness_scale * soften,
+        restitution: if elastic { 1.0 } else { m.restitution },
+        ..m.clone()
+    };
+    let (rock_material, wall_material) = (stage_material(&spec.material), stage_material(&spec.wall_material));
+    let rock = world.add_material(rock_material).map_err(|e| e.to_string())?;
+    let wall = world.add_material(wall_material).map_err(|e| e.to_string())?;
+    world.add_box(spec.length, spec.width, wall_height, wall);
+    for (r, &(velocity, angular_velocity)) in rocks.iter().zip(velocities) {
+        world
+            .add_body(BodyDesc {
+                shape: r.shape.clone(),
+                material: rock,
+                position: r.position,
+                orientation: r.orientation,
+                velocity,
+                angular_velocity,
+                fixed: false,
+                breakable: false,
+            })
+            .map_err(|e| e.to_string())?;
+    }
+    world.set_time_step(TimeStep::Auto { safety: settings.time_step_safety }).map_err(|e| e.to_string())?;
+    Ok(world)
+}
+
+/// The rocks' shapes and poses as the world holds them, in insertion order.
+fn read_rocks(world: &World) -> Result<Vec<BedRock>, String> {
+    let (positions, orientations) = (world.positions(), world.orientations());
+    world
+        .body_ids()
+        .iter()
+        .map(|&id| {
+            let (Some(k), Some(shape)) = (world.body_index(id), world.shape(id)) else {
+                return Err(format!("bed deposition: body {id} vanished from the world"));
+            };
+            Ok(BedRock { shape: shape.clone(), position: positions[k], orientation: orientations[k] })
+        })
+        .collect()
+}
+
+/// What a stage's stop condition sees at each check.
+struct Measures {
+    /// Kinetic energy and speed below the rest tolerances.
+    at_rest: bool,
+    /// Simulated time since the stage started (s).
+    time: f64,
+    /// Largest displacement of a rock since the stage started (m).
+    displacement: f64,
+}
+
+/// One stage of stepping a world until a condition holds.
+struct StageRun<'a> {
+    world: &'a mut World,
+    radii: &'a [f64],
+    g: f64,
+    stiffness: f64,
+    steps: &'a mut u64,
+}
+
+impl StageRun<'_> {
+    /// Step in blocks of `check_every` until `done(at_rest, stage_time)`.
+    fn run(
+        &mut self,
+        stage: &'static str,
+        settings: &DepositSettings,
+        progress: Progress,
+        done: &mut dyn FnMut(&Measures) -> bool,
+    ) -> Result<StageReport, String> {
+        let clock = Instant::now();
+        let (t0, steps0) = (self.world.time(), *self.steps);
+        let damped0 = damping_energy(self.world);
+        let start = self.world.positions().to_vec();
+        loop {
+            self.world.step(settings.check_every).map_err(|e| e.to_string())?;
+            *self.steps += settings.check_every as u64;
+            let time = self.world.time() - t0;
+            let (kinetic_ratio, max_speed) = rest_measures(self.world, self.radii, self.g);
+            progress(&DepositProgress { stage, stiffness_scale: self.stiffness, time, steps: *self.steps, kinetic_ratio, max_speed })?;
+            let at_rest = kinetic_ratio <= settings.kinetic_tolerance && max_speed <= settings.max_speed;
+            let displacement = self.world.positions().iter().zip(&start).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
+            if done(&Measures { at_rest, time, displacement }) {
+                return Ok(StageReport {
+                    stage,
+                    stiffness_scale: self.stiffness,
+                    dt: self.world.dt(),
+                    steps: *self.steps - steps0,
+                    time,
+                    wall_s: clock.elapsed().as_secs_f64(),
+                    kinetic_ratio,
+                    max_speed,
+                    displacement,
+                    damping_energy: damping_energy(self.world) - damped0,
+                });
+            }
+            if time > settings.max_stage_time {
+                return Err(format!(
+                    "bed deposition: stage '{stage}' (f_s = {:.3e}) not at rest after {time:.3} s simulated \
+                     (kinetic/potential = {kinetic_ratio:.3e}, max speed = {max_speed:.3e} m/s); raise \
+                     deposit.max_stage_time = {} or loosen deposit.kinetic_tolerance / deposit.max_speed",
+                    self.stiffness, settings.max_stage_time
+                ));
+            }
+        }
+    }
+}
+
+/// Energy removed so far by the numerical damping and by sleeping bodies (J).
+fn damping_energy(world: &World) -> f64 {
+    world.energy().dissipated_numerical
+}
+
+/// (kinetic energy / Σ m_i g z_i, largest surface speed |v_i| + |ω_i| r_i).
+fn rest_measures(world: &World, radii: &[f64], g: f64) -> (f64, f64) {
+    let energy = world.energy();
+    let kinetic = energy.kinetic();
+    let scale: f64 = world.masses().iter().zip(world.positions()).map(|(m, p)| m * g * p.z.max(0.0)).sum();
+    let speed = world
+        .velocities()
+        .iter()
+        .zip(world.angular_velocities())
+        .zip(radii)
+        .map(|((v, w), r)| v.length() + w.length() * r)
+        .fold(0.0, f64::max);
+    (kinetic / scale.max(f64::MIN_POSITIVE), speed)
+}
+

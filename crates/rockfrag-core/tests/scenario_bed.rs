@@ -1,0 +1,60 @@
+//! Issue test 6: a 300-rock bed settles inside its box with a packing fraction in [0.45, 0.65],
+//! and depositing it again with the same seed gives a bit-identical bed, on 1 and on 2 threads.
+use rockfrag_core::geometry::RockParams;
+use rockfrag_core::material::Material;
+use rockfrag_core::scenario::{deposit_bed, BedSpec, Deposit, DepositSettings};
+
+/// 300 ore rocks of 0.2 m in a 2 m x 2 m box (a bed ≈ 3 d deep), settled at f_s = 1e-3: the soft stage is
+/// then the last one (the stiffening stages are tested from Python on a small bed).
+fn spec() -> BedSpec {
+    let mut material = Material::ore();
+    material.stiffness_scale = 1e-3;
+    let mut wall_material = Material::steel();
+    wall_material.stiffness_scale = 1e-3;
+    BedSpec {
+        count: 300,
+        particle_size: 0.2,
+        length: 2.0,
+        width: 2.0,
+        material,
+        wall_material,
+        rock: RockParams::default(),
+        gravity: 9.81,
+        seed: 42,
+    }
+}
+
+fn deposit_on(threads: usize) -> Deposit {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| deposit_bed(&spec(), &DepositSettings::default(), &mut |_| Ok(())).unwrap())
+}
+
+#[test]
+fn a_300_rock_bed_settles_in_its_box_and_is_bit_identical_on_1_and_2_threads() {
+    let one = deposit_on(1);
+    let two = deposit_on(2);
+    let spec = spec();
+    let bed = &one.bed;
+    assert_eq!(bed.rocks.len(), 300);
+    // At rest at the end of the last stage (the deposition's own criteria).
+    let last = one.stages.last().unwrap();
+    let settings = DepositSettings::default();
+    assert!(last.kinetic_ratio <= settings.kinetic_tolerance && last.max_speed <= settings.max_speed, "{last:?}");
+    assert_eq!(last.stiffness_scale, spec.material.stiffness_scale);
+    // No rock leaves the box: every vertex inside the walls, up to a contact overlap of 1 % of d.
+    let tol = 0.01 * spec.particle_size;
+    for (i, rock) in bed.rocks.iter().enumerate() {
+        for v in rock.world_shape().vertices() {
+            assert!(v.x.abs() <= 0.5 * spec.length + tol && v.y.abs() <= 0.5 * spec.width + tol && v.z >= -tol, "rock {i} vertex {v:?}");
+        }
+    }
+    let phi = bed.packing_fraction();
+    let height = bed.height();
+    println!("packing fraction {phi:.4}, height {height:.4} m, stages {:#?}", one.stages);
+    assert!((0.45..=0.65).contains(&phi), "packing fraction {phi}");
+    // Solid volume over the box volume up to the height bounds φ from below: a sanity check of
+    // the height and of the volume below the cut.
+    assert!(bed.solid_volume() / (spec.length * spec.width * height) < phi);
+    // Same seed, 1 vs 2 threads: bit-identical shapes, positions and orientations.
+    assert!(one.bed == two.bed, "the 2-thread bed differs from the 1-thread bed");
+}

@@ -1,0 +1,219 @@
+//! Python bindings of the core's `scenario` layer: the bed deposition.
+use crate::material::PyMaterial;
+use crate::arrays::{rows, value_error};
+use numpy::PyArray2;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rockfrag_core::geometry::RockParams;
+use rockfrag_core::scenario::{deposit_bed as core_deposit_bed, BedSpec, DepositProgress, DepositSettings};
+
+/// Set the `f64` fields named in `fields` from `overrides` (a value of None keeps the
+/// default); an unknown key is a ValueError that lists the allowed ones.
+fn apply_overrides(what: &str, overrides: &Bound<'_, PyDict>, fields: &mut [(&str, &mut f64)]) -> PyResult<()> {
+    for (key, value) in overrides.iter() {
+        let key: String = key.extract()?;
+        if value.is_none() {
+            continue;
+        }
+        match fields.iter_mut().find(|(name, _)| *name == key) {
+            Some((_, slot)) => {
+                **slot = value
+                    .extract()
+                    .map_err(|_| PyValueError::new_err(format!("{what}.{key} = {value} is not allowed: must be a number")))?
+            }
+            None => {
+                let allowed: Vec<&str> = fields.iter().map(|(n, _)| *n).collect();
+                return Err(PyValueError::new_err(format!("{what}.{key} is not a setting: allowed keys are {}", allowed.join(", "))));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Rock shape parameters (spec §2) from a dict of `RockParams` field names; unset keys keep
+/// their defaults, an unknown key or a bad value is a ValueError naming it.
+pub fn rock_params_from(overrides: &Bound<'_, PyDict>) -> PyResult<RockParams> {
+    let mut p = RockParams::default();
+    let (mut max_degree, mut directions, mut max_vertices) = (p.max_degree as f64, p.directions as f64, p.max_vertices as f64);
+    let mut spectral = p.spectral_exponent.unwrap_or(f64::NAN);
+    apply_overrides(
+        "rock",
+        overrides,
+        &mut [
+            ("fractal_dimension", &mut p.fractal_dimension),
+            ("spectral_exponent", &mut spectral),
+            ("roughness", &mut p.roughness),
+            ("elongation", &mut p.elongation),
+            ("flatness", &mut p.flatness),
+            ("max_degree", &mut max_degree),
+            ("directions", &mut directions),
+            ("max_vertices", &mut max_vertices),
+        ],
+    )?;
+    p.spectral_exponent = (!spectral.is_nan()).then_some(spectral);
+    p.max_degree = whole("rock.max_degree", max_degree)?;
+    p.directions = whole("rock.directions", directions)?;
+    p.max_vertices = whole("rock.max_vertices", max_vertices)?;
+    p.validate().map_err(value_error)?;
+    Ok(p)
+}
+
+/// A non-negative whole number given as a float; ValueError naming `what` otherwise.
+fn whole(what: &str, value: f64) -> PyResult<usize> {
+    if value.fract() != 0.0 || !(0.0..=u32::MAX as f64).contains(&value) {
+        return Err(PyValueError::new_err(format!("{what} = {value} is not allowed: must be a whole number >= 0")));
+    }
+    Ok(value as usize)
+}
+
+fn deposit_settings(overrides: &Bound<'_, PyDict>) -> PyResult<DepositSettings> {
+    let mut s = DepositSettings::default();
+    let mut check_every = s.check_every as f64;
+    apply_overrides(
+        "deposit",
+        overrides,
+        &mut [
+            ("soft_stiffness_scale", &mut s.soft_stiffness_scale),
+            ("stiffening_factor", &mut s.stiffening_factor),
+            ("damping", &mut s.damping),
+            ("stiffen_damping", &mut s.stiffen_damping),
+            ("time_step_safety", &mut s.time_step_safety),
+            ("kinetic_tolerance", &mut s.kinetic_tolerance),
+            ("max_speed", &mut s.max_speed),
+            ("clearance", &mut s.clearance),
+            ("hold_time", &mut s.hold_time),
+            ("hold_displacement", &mut s.hold_displacement),
+            ("check_every", &mut check_every),
+            ("max_stage_time", &mut s.max_stage_time),
+        ],
+    )?;
+    s.check_every = whole("deposit.check_every", check_every)?;
+    s.validate().map_err(value_error)?;
+    Ok(s)
+}
+
+fn progress_dict<'py>(py: Python<'py>, p: &DepositProgress) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("stage", p.stage)?;
+    d.set_item("stiffness_scale", p.stiffness_scale)?;
+    d.set_item("time", p.time)?;
+    d.set_item("steps", p.steps)?;
+    d.set_item("kinetic_ratio", p.kinetic_ratio)?;
+    d.set_item("max_speed", p.max_speed)?;
+    Ok(d)
+}
+
+/// Deposit a rock bed (spec §1.2) and return it as a dict of arrays: vertices (list of (n_i, 3)
+/// body-frame arrays), positions (N, 3), orientations (N, 4) as (w, x, y, z), height,
+/// packing_fraction, stages (list of dicts). The GIL is released while the engine runs;
+/// `progress(dict)` is called every `check_every` steps and Ctrl-C aborts.
+#[pyfunction]
+#[pyo3(signature = (count, particle_size, length, width, material, wall_material, gravity, seed, rock_params, settings, progress = None))]
+#[allow(clippy::too_many_arguments)]
+fn deposit_bed<'py>(
+    py: Python<'py>,
+    count: usize,
+    particle_size: f64,
+    length: f64,
+    width: f64,
+    material: &PyMaterial,
+    wall_material: &PyMaterial,
+    gravity: f64,
+    seed: u64,
+    rock_params: &Bound<'py, PyDict>,
+    settings: &Bound<'py, PyDict>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let spec = BedSpec {
+        count,
+        particle_size,
+        length,
+        width,
+        material: material.inner.clone(),
+        wall_material: wall_material.inner.clone(),
+        rock: rock_params_from(rock_params)?,
+        gravity,
+        seed,
+    };
+    let settings = deposit_settings(settings)?;
+    let mut callback_error: Option<PyErr> = None;
+    let result = py.detach(|| {
+        let mut report = |p: &DepositProgress| -> Result<(), String> {
+            Python::attach(|py| {
+                let outcome = py.check_signals().and_then(|()| match &progress {
+                    Some(cb) => cb.call1(py, (progress_dict(py, p)?,)).map(drop),
+                    None => Ok(()),
+                });
+                outcome.map_err(|err| {
+                    let message = err.to_string();
+                    callback_error = Some(err);
+                    message
+                })
+            })
+        };
+        core_deposit_bed(&spec, &settings, &mut report)
+    });
+    let deposit = match (result, callback_error) {
+        (Err(_), Some(err)) => return Err(err),
+        (result, _) => result.map_err(value_error)?,
+    };
+    let bed = &deposit.bed;
+    let d = PyDict::new(py);
+    let vertices: Vec<Bound<'py, PyArray2<f64>>> = bed
+        .rocks
+        .iter()
+        .map(|r| rows(py, r.shape.vertices().iter().map(|v| v.to_array())))
+        .collect();
+    d.set_item("vertices", vertices)?;
+    d.set_item("positions", rows(py, bed.rocks.iter().map(|r| r.position.to_array())))?;
+    d.set_item("orientations", rows(py, bed.rocks.iter().map(|r| [r.orientation.w, r.orientation.x, r.orientation.y, r.orientation.z])))?;
+    d.set_item("height", bed.height())?;
+    d.set_item("packing_fraction", bed.packing_fraction())?;
+    let stages = deposit
+        .stages
+        .iter()
+        .map(|s| {
+            let st = PyDict::new(py);
+            st.set_item("stage", s.stage)?;
+            st.set_item("stiffness_scale", s.stiffness_scale)?;
+            st.set_item("dt", s.dt)?;
+            st.set_item("steps", s.steps)?;
+            st.set_item("time", s.time)?;
+            st.set_item("wall_s", s.wall_s)?;
+            st.set_item("kinetic_ratio", s.kinetic_ratio)?;
+            st.set_item("max_speed", s.max_speed)?;
+            st.set_item("displacement", s.displacement)?;
+            st.set_item("damping_energy", s.damping_energy)?;
+            Ok(st)
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    d.set_item("stages", stages)?;
+    Ok(d)
+}
+
+/// The default deposition settings as a dict (one source of truth for the Python side).
+#[pyfunction]
+fn deposit_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let s = DepositSettings::default();
+    let d = PyDict::new(py);
+    d.set_item("soft_stiffness_scale", s.soft_stiffness_scale)?;
+    d.set_item("stiffening_factor", s.stiffening_factor)?;
+    d.set_item("damping", s.damping)?;
+    d.set_item("stiffen_damping", s.stiffen_damping)?;
+    d.set_item("time_step_safety", s.time_step_safety)?;
+    d.set_item("kinetic_tolerance", s.kinetic_tolerance)?;
+    d.set_item("max_speed", s.max_speed)?;
+    d.set_item("clearance", s.clearance)?;
+    d.set_item("hold_time", s.hold_time)?;
+    d.set_item("hold_displacement", s.hold_displacement)?;
+    d.set_item("check_every", s.check_every)?;
+    d.set_item("max_stage_time", s.max_stage_time)?;
+    Ok(d)
+}
+
+/// Add `deposit_bed` and `deposit_defaults` to `rockfrag._core`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(deposit_bed, m)?)?;
+    m.add_function(wrap_pyfunction!(deposit_defaults, m)?)
+}

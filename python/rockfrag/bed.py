@@ -1,0 +1,205 @@
+"""Rock beds (spec §1.2): deposit N rocks under gravity until at rest, save, load and reuse.
+
+``deposit_bed(count, particle_size, length, width, material, seed)`` runs the Rust deposition
+(``rockfrag_core::scenario::deposit_bed``: compact BCC start, soft springs and a larger step
+while only bed rocks exist, temporary numerical damping switched off before the bed is
+returned, stiffening to the material's own stiffness scale). With ``cache_dir`` the settled bed
+is kept in ``cache_dir/bed-<key>.npz``, the key being a hash of every input, and reused.
+"""
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from rockfrag import _core
+from rockfrag._files import write_atomic
+from rockfrag.geometry import ROCK_DEFAULTS
+from rockfrag.material import Material, material_from_dict
+
+#: Version of the bed file layout; bumped when a field changes meaning.
+BED_FORMAT_VERSION = 1
+#: Default deposition settings (``rockfrag_core::scenario::DepositSettings``), from the core.
+DEPOSIT_DEFAULTS: dict = dict(_core.deposit_defaults())
+
+
+@dataclass(frozen=True)
+class Bed:
+    """A settled bed in the box [-length/2, length/2] x [-width/2, width/2] on the floor z = 0.
+
+    Attributes
+    ----------
+    vertices : list of (n_i, 3) arrays
+        Each rock's vertices in its body frame (centroid at the origin), m.
+    positions : (N, 3) array
+        Rock centroids, m.
+    orientations : (N, 4) array
+        Body-to-world unit quaternions (w, x, y, z).
+    height : float
+        Top of the highest rock above the floor, m.
+    packing_fraction : float
+        Rock volume / box volume below one particle size under the top (see the Rust
+        ``Bed::packing_fraction``).
+    inputs : dict
+        Everything the bed was made from (count, sizes, materials, shape parameters, deposition
+        settings, seed): the cache key is a hash of it.
+    stages : list of dict
+        What each deposition stage did (f_s, dt, steps, simulated and wall time, rest measures,
+        damping energy).
+    """
+
+    vertices: list
+    positions: np.ndarray
+    orientations: np.ndarray
+    height: float
+    packing_fraction: float
+    inputs: dict
+    stages: list = field(default_factory=list)
+
+    @property
+    def count(self) -> int:
+        """Number of rocks."""
+        return len(self.vertices)
+
+    @property
+    def length(self) -> float:
+        """Box length along x, m."""
+        return float(self.inputs["length"])
+
+    @property
+    def width(self) -> float:
+        """Box width along y, m."""
+        return float(self.inputs["width"])
+
+    @property
+    def particle_size(self) -> float:
+        """Rock size d (volume-equivalent diameter), m."""
+        return float(self.inputs["particle_size"])
+
+    @property
+    def material(self) -> Material:
+        """The rocks' material (its stiffness scale is the settled one)."""
+        return material_from_dict(self.inputs["material"])
+
+    @property
+    def wall_material(self) -> Material:
+        """The walls' material."""
+        return material_from_dict(self.inputs["wall_material"])
+
+    def save(self, path: str | os.PathLike) -> Path:
+        """Write the bed to ``path`` (.npz), through a temporary file renamed when complete."""
+        meta = {"format_version": BED_FORMAT_VERSION, "height": self.height,
+                "packing_fraction": self.packing_fraction, "inputs": self.inputs, "stages": self.stages}
+        buffer = io.BytesIO()
+        np.savez(buffer, vertex_counts=np.array([len(v) for v in self.vertices], dtype=np.int64),
+                 vertices=np.concatenate(self.vertices).astype(np.float64),
+                 positions=self.positions, orientations=self.orientations,
+                 meta=np.array(json.dumps(meta)))
+        return write_atomic(path, buffer.getvalue())
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "Bed":
+        """Read a bed written by :meth:`save`; ValueError if the file is not a bed of this format."""
+        with np.load(path, allow_pickle=False) as f:
+            try:
+                meta = json.loads(str(f["meta"]))
+                counts, flat = f["vertex_counts"], f["vertices"]
+                positions, orientations = f["positions"], f["orientations"]
+            except KeyError as err:
+                raise ValueError(f"{path} is not a rockfrag bed file: missing {err}") from None
+        if meta.get("format_version") != BED_FORMAT_VERSION:
+            raise ValueError(f"{path}: bed format_version = {meta.get('format_version')!r}, "
+                             f"this rockfrag reads {BED_FORMAT_VERSION}")
+        vertices = np.split(flat, np.cumsum(counts)[:-1])
+        return cls(vertices=vertices, positions=positions, orientations=orientations,
+                   height=float(meta["height"]), packing_fraction=float(meta["packing_fraction"]),
+                   inputs=meta["inputs"], stages=meta["stages"])
+
+
+def _resolved(what: str, defaults: dict, given: dict | None) -> dict:
+    """``defaults`` updated by ``given`` (every key filled, so the cache key sees defaults)."""
+    unknown = sorted(set(given or {}) - set(defaults))
+    if unknown:
+        raise ValueError(f"{what}: {', '.join(unknown)} is not a setting: allowed keys are "
+                         f"{', '.join(defaults)}")
+    return {**defaults, **(given or {})}
+
+
+def bed_cache_key(inputs: dict) -> str:
+    """Hash of the bed inputs (format version included): the bed file name in a cache."""
+    text = json.dumps({"format_version": BED_FORMAT_VERSION, **inputs}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def deposit_bed(count: int, particle_size: float, length: float, width: float,
+                material: Material | None = None, seed: int = 0, *,
+                wall_material: Material | None = None, gravity: float = 9.81,
+                rock_params: dict | None = None, settings: dict | None = None,
+                cache_dir: str | os.PathLike | None = None,
+                progress: Callable[[dict], None] | None = None) -> Bed:
+    """Deposit ``count`` rocks of size ``particle_size`` (m) in a ``length`` x ``width`` box.
+
+    Parameters
+    ----------
+    count : int
+        Number of rocks N.
+    particle_size : float
+        Rock size d, the volume-equivalent diameter, m.
+    length, width : float
+        Box size along x and y, m (the floor is z = 0, centred on x = y = 0).
+    material : Material, optional
+        Rock material, default ``Material.ore()``. Its ``stiffness_scale`` is the one the bed is
+        settled at (use the one of the impact that follows).
+    seed : int
+        Seed of the rock shapes, orientations and start positions.
+    wall_material : Material, optional
+        Box walls, default ``Material.steel()`` with the rock's stiffness scale.
+    gravity : float
+        g, m/s², along -z.
+    rock_params : dict, optional
+        Rock shape parameters (spec §2; the keys of ``rockfrag_core::geometry::RockParams``).
+    settings : dict, optional
+        Deposition settings (keys of ``DepositSettings``: soft_stiffness_scale,
+        stiffening_factor, damping, stiffen_damping, time_step_safety, kinetic_tolerance, max_speed, clearance,
+        hold_time, hold_displacement, check_every, max_stage_time).
+    cache_dir : path, optional
+        Keep the settled bed in ``cache_dir/bed-<key>.npz`` and reuse it when it exists.
+    progress : callable, optional
+        Called with a dict (stage, stiffness_scale, time, steps, kinetic_ratio, max_speed)
+        every ``check_every`` steps; raising in it aborts the deposition.
+
+    Returns
+    -------
+    Bed
+    """
+    material = material if material is not None else Material.ore()
+    if wall_material is None:
+        wall_material = Material.steel().replace(stiffness_scale=material.stiffness_scale)
+    inputs = {"count": int(count), "particle_size": float(particle_size), "length": float(length),
+              "width": float(width), "material": material.as_dict(),
+              "wall_material": wall_material.as_dict(), "gravity": float(gravity),
+              "rock_params": _resolved("rock_params", ROCK_DEFAULTS, rock_params),
+              "settings": _resolved("settings", DEPOSIT_DEFAULTS, settings), "seed": int(seed)}
+    path = Path(cache_dir) / f"bed-{bed_cache_key(inputs)}.npz" if cache_dir is not None else None
+    if path is not None and path.exists():
+        bed = Bed.load(path)
+        if bed.inputs == json.loads(json.dumps(inputs)):
+            return bed
+    raw = _core.deposit_bed(int(count), float(particle_size), float(length), float(width), material,
+                            wall_material, float(gravity), int(seed), inputs["rock_params"],
+                            inputs["settings"], progress)
+    bed = Bed(vertices=raw["vertices"], positions=raw["positions"], orientations=raw["orientations"],
+              height=raw["height"], packing_fraction=raw["packing_fraction"], inputs=inputs,
+              stages=raw["stages"])
+    if path is not None:
+        bed.save(path)
+    return bed
+
+
+__all__ = ["Bed", "deposit_bed", "bed_cache_key", "BED_FORMAT_VERSION", "DEPOSIT_DEFAULTS"]

@@ -1,0 +1,238 @@
+"""``rockfrag.Simulation``: the DEM engine (rigid convex polyhedra, planar walls) from Python.
+
+A thin layer over the Rust ``Simulation``: numpy arrays in and out, the GIL released while the
+engine steps. Units are SI. Example::
+
+    import rockfrag
+    sim = rockfrag.Simulation()                       # gravity (0, 0, -9.81), automatic dt
+    ore = rockfrag.Material.ore()
+    sim.add_box(2.0, 2.0, 2.0, rockfrag.Material.steel())
+    cube = [[x, y, z] for x in (-.1, .1) for y in (-.1, .1) for z in (-.1, .1)]
+    sim.add_body(cube, ore, position=(0, 0, 0.5))
+    sim.run(0.5)
+    print(sim.positions, sim.energy()["total"])
+    sim.write_vtk("out/frame.vtu")
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from rockfrag import _core
+from rockfrag.bed import Bed
+from rockfrag.material import Material
+from rockfrag.vtk import write_lines, write_polyhedra, write_pvd
+
+#: Steps per call into the engine while ``run`` reports progress.
+_PROGRESS_CHUNKS = 100
+
+
+class Simulation:
+    """A DEM simulation: bodies (convex polyhedra), walls (planes), gravity and a time step.
+
+    Parameters
+    ----------
+    gravity : 3 floats
+        Gravitational acceleration, m/s².
+    dt : float, optional
+        A fixed time step, s; refused (ValueError) above the stability bound of the contacts.
+        ``None``: automatic from the stiffest contact and the smallest mass.
+    time_step_safety : float, optional
+        Safety factor c of the automatic step dt = c·sqrt(m_min / K_max) (only without ``dt``).
+    """
+
+    def __init__(self, gravity=(0.0, 0.0, -9.81), dt: float | None = None, *,
+                 time_step_safety: float | None = None):
+        self._sim = _core.Simulation(tuple(float(g) for g in gravity), dt, time_step_safety)
+
+    # -- building -----------------------------------------------------------------------
+    def add_body(self, shape, material: Material, position, orientation=(1.0, 0.0, 0.0, 0.0),
+                 velocity=(0.0, 0.0, 0.0), angular_velocity=(0.0, 0.0, 0.0), fixed: bool = False,
+                 breakable: bool = False) -> int:
+        """Add a rigid body and return its id.
+
+        ``shape`` is a :class:`rockfrag.geometry.ConvexPolyhedron` or an (n, 3) array of points
+        (their convex hull is used), in any frame: the centroid is put at ``position``
+        (m) and the body rotated by ``orientation`` (unit quaternion w, x, y, z). ``velocity``
+        (m/s) and ``angular_velocity`` (rad/s) are in the world frame.
+        """
+        if not isinstance(shape, _core.ConvexPolyhedron):
+            shape = np.ascontiguousarray(shape, dtype=np.float64)
+        return self._sim.add_body(shape, material, tuple(position), tuple(orientation),
+                                  tuple(velocity), tuple(angular_velocity), bool(fixed), bool(breakable))
+
+    def add_plane(self, point, normal, material: Material) -> int:
+        """Add a rigid wall: the plane through ``point`` whose ``normal`` points into the domain."""
+        return self._sim.add_plane(tuple(point), tuple(normal), material)
+
+    def add_box(self, length: float, width: float, height: float, material: Material) -> None:
+        """Add a box of five walls: the floor z = 0 and sides at x = ±length/2, y = ±width/2."""
+        self._sim.add_box(float(length), float(width), float(height), material)
+
+    def add_bed(self, bed: Bed, material: Material | None = None, *, walls: bool = True,
+                wall_height: float | None = None, breakable: bool = False) -> np.ndarray:
+        """Add the rocks of a settled bed at rest (and, with ``walls``, its box); return their ids.
+
+        ``material`` defaults to the bed's own; the box gets the bed's wall material and is
+        ``wall_height`` high (default twice the bed height).
+        """
+        material = material if material is not None else bed.material
+        if walls:
+            self.add_box(bed.length, bed.width, wall_height or 2.0 * bed.height, bed.wall_material)
+        ids = [self._sim.add_body(np.ascontiguousarray(v, dtype=np.float64), material, tuple(p), tuple(q),
+                                  (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), False, bool(breakable))
+               for v, p, q in zip(bed.vertices, bed.positions, bed.orientations)]
+        return np.asarray(ids, dtype=np.uint64)
+
+    # -- running ------------------------------------------------------------------------
+    def step(self, n: int = 1) -> None:
+        """Take ``n`` time steps."""
+        if n < 0:
+            raise ValueError(f"n = {n} is not allowed: must be >= 0")
+        self._sim.step(int(n))
+
+    def run(self, duration: float, progress: Callable[[float], None] | None = None) -> int:
+        """Advance by ``duration`` seconds: round(duration / dt) steps; return the step count.
+
+        ``progress(fraction)`` is called about 100 times along the way (Ctrl-C works between
+        calls into the engine).
+        """
+        if not duration >= 0.0:
+            raise ValueError(f"duration = {duration} is not allowed: must be >= 0 s")
+        total = int(round(duration / self.dt))
+        chunk = max(1, -(-total // _PROGRESS_CHUNKS)) if progress is not None else max(total, 1)
+        done = 0
+        while done < total:
+            n = min(chunk, total - done)
+            self._sim.step(n)
+            done += n
+            if progress is not None:
+                progress(done / total)
+        return total
+
+    # -- state --------------------------------------------------------------------------
+    @property
+    def sleep(self) -> bool:
+        """Whether bodies slower than 1 mm/s for 20 ms are put to sleep (not integrated until
+        a faster body touches them; their kinetic energy is booked as numerical dissipation).
+        On by default; set to False to integrate every body at every step."""
+        return self._sim.sleep
+
+    @sleep.setter
+    def sleep(self, enabled: bool) -> None:
+        self._sim.sleep = bool(enabled)
+
+    @property
+    def time(self) -> float:
+        """Simulated time, s."""
+        return self._sim.time
+
+    @property
+    def dt(self) -> float:
+        """Time step, s."""
+        return self._sim.dt
+
+    @property
+    def body_ids(self) -> np.ndarray:
+        """Body ids (uint64), in the order of the state arrays."""
+        return self._sim.body_ids
+
+    @property
+    def positions(self) -> np.ndarray:
+        """Centroids (N, 3), m."""
+        return self._sim.positions
+
+    @property
+    def orientations(self) -> np.ndarray:
+        """Body-to-world unit quaternions (N, 4) as (w, x, y, z)."""
+        return self._sim.orientations
+
+    @property
+    def velocities(self) -> np.ndarray:
+        """Centroid velocities (N, 3), m/s."""
+        return self._sim.velocities
+
+    @property
+    def angular_velocities(self) -> np.ndarray:
+        """Angular velocities (N, 3) in the world frame, rad/s."""
+        return self._sim.angular_velocities
+
+    @property
+    def masses(self) -> np.ndarray:
+        """Masses (N,), kg."""
+        return self._sim.masses
+
+    @property
+    def sizes(self) -> np.ndarray:
+        """Sizes (N,), volume-equivalent diameters, m."""
+        return self._sim.sizes
+
+    def energy(self) -> dict:
+        """Energy balance, J: kinetic_translational, kinetic_rotational, potential, elastic,
+        dissipated_normal, dissipated_friction and their sum ``total`` (constant in time)."""
+        return self._sim.energy()
+
+    def contacts(self) -> dict:
+        """Current contacts as numpy arrays: ``pairs`` (M, 2) body ids (second -1 for a wall),
+        ``walls`` (wall index or -1), ``points`` and ``normals`` (M, 3), ``overlaps`` (m),
+        ``normal_forces`` (N), ``tangential_forces`` and ``forces`` (M, 3, N, on the first body),
+        ``loading_work`` (J)."""
+        return self._sim.contacts()
+
+    def timings(self) -> dict:
+        """Wall-clock seconds spent so far in each phase of the step."""
+        return self._sim.timings()
+
+    # -- output -------------------------------------------------------------------------
+    def write_vtk(self, path: str | os.PathLike) -> list[Path]:
+        """Write the bodies (polyhedra with id and velocity) to ``path`` (.vtu) and the contacts
+        (lines from body centre to contact point, or contact point for walls, with the force
+        magnitude) next to it as ``<stem>_contacts.vtu``; return both paths."""
+        return _write_frame(self, Path(path))
+
+    def vtk_series(self, directory: str | os.PathLike, name: str = "run") -> "VtkSeries":
+        """A ParaView time series in ``directory``: call ``.write()`` at each output time."""
+        return VtkSeries(self, directory, name)
+
+
+def _write_frame(sim: Simulation, path: Path) -> list[Path]:
+    vertices, faces = sim._sim.world_shapes()
+    bodies = write_polyhedra(path, zip(vertices, faces), cell_data={
+        "id": sim.body_ids.astype(np.int64), "velocity": sim.velocities,
+        "angular_velocity": sim.angular_velocities})
+    c = sim.contacts()
+    index = {int(i): k for k, i in enumerate(sim.body_ids)}
+    centres = sim.positions
+    a = centres[[index[int(i)] for i in c["pairs"][:, 0]]] if len(c["pairs"]) else np.zeros((0, 3))
+    b = np.array([centres[index[int(j)]] if j >= 0 else p for j, p in zip(c["pairs"][:, 1], c["points"])])
+    lines = write_lines(path.with_name(path.stem + "_contacts.vtu"), a, b.reshape(-1, 3), cell_data={
+        "force": np.linalg.norm(c["forces"], axis=1) if len(c["forces"]) else np.zeros(0),
+        "normal_force": c["normal_forces"], "body_a": c["pairs"][:, 0], "body_b": c["pairs"][:, 1]})
+    return [bodies, lines]
+
+
+class VtkSeries:
+    """Frames of a simulation for ParaView: ``NAME_#####.vtu`` (bodies) and
+    ``NAME_#####_contacts.vtu`` (contact lines) plus the collections ``NAME.pvd`` and
+    ``NAME_contacts.pvd``, rewritten at every frame so they are always complete."""
+
+    def __init__(self, sim: Simulation, directory, name: str = "run"):
+        self._sim = sim
+        self.directory = Path(directory)
+        self.name = name
+        self._frames: list[tuple[float, Path, Path]] = []
+
+    def write(self) -> list[Path]:
+        """Write the current state as the next frame and update both ``.pvd`` files; return
+        the two ``.pvd`` paths."""
+        k = len(self._frames)
+        bodies, contacts = self._sim.write_vtk(self.directory / f"{self.name}_{k:05d}.vtu")
+        self._frames.append((self._sim.time, bodies, contacts))
+        return [write_pvd(self.directory / f"{self.name}.pvd", [(t, b) for t, b, _ in self._frames]),
+                write_pvd(self.directory / f"{self.name}_contacts.pvd", [(t, c) for t, _, c in self._frames])]
+
+
+__all__ = ["Simulation", "VtkSeries"]
