@@ -24,6 +24,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
+#: Deposition of the bench bed, looser than the defaults to keep the first run short (the
+#: bench times the impact, not the deposition): one stiffening step from f_s = 1e-3 straight to
+#: the bench's f_s, at rest meaning KE < 1e-5 of the potential energy scale and surface speeds
+#: below 2 cm/s, and the undamped hold allowing 5e-3 d of creep in 0.1 s.
+BED_SETTINGS = {"stiffening_factor": 100.0, "kinetic_tolerance": 1e-5, "max_speed": 0.02,
+                "hold_displacement": 5e-3}
+
+
 def _parse(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--threads", type=int, default=1, help="rayon threads (default 1)")
@@ -59,9 +67,8 @@ def main(argv=None) -> int:
 
     ore = rockfrag.Material.ore().replace(stiffness_scale=args.stiffness_scale)
     t0 = time.perf_counter()
-    # One stiffening step from the soft deposition (f_s = 1e-3) straight to the bench's f_s.
     bed = rockfrag.deposit_bed(args.bed_count, 0.2, 2.0, 2.0, ore, args.seed, cache_dir=args.cache_dir,
-                               settings={"stiffening_factor": 100.0}, progress=_deposit_progress)
+                               settings=BED_SETTINGS, progress=_deposit_progress)
     bed_s = time.perf_counter() - t0
     sim = rockfrag.Simulation(dt=args.dt)
     sim.sleep = not args.no_sleep
@@ -78,7 +85,7 @@ def main(argv=None) -> int:
     sim.step(steps)
     wall = time.perf_counter() - t0
     after = sim.timings()
-    phases = {k: (after[k] - before.get(k, 0.0)) / steps for k in after}
+    phases = {k: (after[k] - before[k]) / steps for k in after if k != "steps"}
     rate = bodies * steps / wall
     e = sim.energy()
     block_z, block_vz = sim.positions[-1, 2], sim.velocities[-1, 2]

@@ -489,3 +489,47 @@ fn rest_measures(world: &World, radii: &[f64], g: f64) -> (f64, f64) {
     (kinetic / scale.max(f64::MIN_POSITIVE), speed)
 }
 
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uniform_rotations_are_unit_and_isotropic() {
+        // For R uniform on SO(3), R·x is uniform on the sphere: E[R x] = 0, E[(R x)_k²] = 1/3.
+        let mut rng = stream(1, "test", 0);
+        let n = 20000;
+        let (mut mean, mut second) = (Vec3::ZERO, Vec3::ZERO);
+        for _ in 0..n {
+            let q = uniform_rotation(&mut rng);
+            assert!((q.length() - 1.0).abs() < 1e-12);
+            let v = q * Vec3::X;
+            mean += v / n as f64;
+            second += v * v / n as f64;
+        }
+        // Standard errors: sqrt(1/(3n)) = 0.004 for the mean, ≈ 0.002 for the second moment.
+        assert!(mean.abs().max_element() < 0.02, "{mean:?}");
+        assert!((second - Vec3::splat(1.0 / 3.0)).abs().max_element() < 0.01, "{second:?}");
+    }
+
+    #[test]
+    fn bad_settings_and_specs_are_named() {
+        let mut s = DepositSettings::default();
+        assert!(s.validate().is_ok());
+        s.stiffening_factor = 1.0;
+        assert!(s.validate().unwrap_err().contains("stiffening_factor"));
+        let spec = BedSpec {
+            count: 0,
+            particle_size: 0.2,
+            length: 1.0,
+            width: 1.0,
+            material: Material::ore(),
+            wall_material: Material::steel(),
+            rock: RockParams::default(),
+            gravity: 9.81,
+            seed: 0,
+        };
+        let err = deposit_bed(&spec, &DepositSettings::default(), &mut |_| Ok(())).unwrap_err();
+        assert!(err.contains("bed.count = 0"), "{err}");
+    }
+}
