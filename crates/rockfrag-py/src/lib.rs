@@ -2,10 +2,12 @@
 //! One file per core layer, each with a `register` function.
 use pyo3::prelude::*;
 
+mod arrays;
 mod breakage;
 mod drop_weight;
 mod geometry;
 mod material;
+mod scenario;
 mod simulation;
 
 /// The compiled core of rockfrag.
@@ -15,6 +17,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     material::register(m)?;
     geometry::register(m)?;
     simulation::register(m)?;
+    scenario::register(m)?;
     breakage::register(m)?;
     drop_weight::register(m)?;
     Ok(())

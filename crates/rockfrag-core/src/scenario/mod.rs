@@ -1,2 +1,9 @@
-//! Scenarios composed from the engine: the drop-weight test (spec §7).
+//! Scenarios composed from the engine: the rock bed deposition (spec §1.2) and the drop-weight
+//! test (spec §7).
+mod bed;
+mod deposit;
 pub mod drop_weight;
+mod lattice;
+
+pub use bed::{Bed, BedRock};
+pub use deposit::{deposit_bed, BedSpec, Deposit, DepositProgress, DepositSettings, Progress, StageReport};
