@@ -112,3 +112,10 @@ def test_paper_grid_is_the_study():
     assert spec.repeats == 20 and spec.fixed["bed.particle_size"] == 0.2
     assert spec.fixed.get("material.preset", "ore") == "ore"
     assert len(spec.runs()) == 600
+
+
+def test_rock_shape_defaults_are_the_geometry_defaults():
+    from rockfrag.geometry import ROCK_DEFAULTS
+    for section in ("bed", "block"):
+        for key in (k for k in KEYS if k.section == section and k.name in ROCK_DEFAULTS):
+            assert key.default == ROCK_DEFAULTS[key.name], key.dotted

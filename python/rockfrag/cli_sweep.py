@@ -1,0 +1,49 @@
+"""``rockfrag sweep SWEEP.toml --out DIR [--workers N] [--scheduler ADDRESS | --cluster KIND]``."""
+from __future__ import annotations
+
+import sys
+
+from rockfrag.cli_run import print_problems
+
+
+def register(subparsers) -> None:
+    from rockfrag.sweeper import CLUSTERS
+    p = subparsers.add_parser("sweep", help="run a grid of impacts (process pool or Dask)",
+                              description="Expand the sweep file into runs and run them, each into "
+                              "DIR/runs/<run_id>/, with DIR/runs.parquet as the index. Started again "
+                              "with the same command it skips finished runs (docs/results.md).")
+    p.add_argument("sweep", metavar="SWEEP.toml")
+    p.add_argument("--out", required=True, metavar="DIR", help="sweep directory")
+    p.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: CPUs), "
+                   "or job-queue jobs with --cluster")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS")
+    where.add_argument("--cluster", choices=sorted(CLUSTERS), help="start a dask-jobqueue cluster "
+                       "(configured in ~/.config/dask/jobqueue.yaml)")
+    p.add_argument("--retries", type=int, default=3, metavar="N",
+                   help="Dask: reruns of a task whose worker died (default 3)")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+    p.set_defaults(func=_sweep)
+
+
+def _sweep(args) -> int:
+    from rockfrag.config import ConfigError, load_sweep_file
+    from rockfrag.sweeper import SweepError, sweep
+    if args.workers is not None and args.workers < 1:
+        return print_problems(ValueError(f"--workers = {args.workers}: must be an integer >= 1"))
+    try:
+        spec = load_sweep_file(args.sweep)
+        index = sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler, cluster=args.cluster,
+                      retries=args.retries, progress=not args.quiet)
+    except ConfigError as err:
+        return print_problems(err)
+    except SweepError as err:
+        for run_id, message in sorted(err.failures.items()):
+            print(f"error: run {run_id}: {message}", file=sys.stderr)
+        print(f"{args.out}: {len(err.failures)} run(s) failed; the same command retries them", file=sys.stderr)
+        return 1
+    except ValueError as err:
+        return print_problems(err)
+    broke = int(index["broke"].sum())
+    print(f"{args.out}: {len(index)} runs finished, {broke} broke; index {args.out}/runs.parquet")
+    return 0

@@ -1,0 +1,159 @@
+"""Results on disk (docs/results.md): atomic writes, run directories, the sweep index.
+
+Every file is written to a temporary name in its folder and renamed when complete
+(:func:`write_json`, :func:`write_parquet`); a run of a sweep is written as a whole into
+``runs/.tmp-<run_id>-<host>-<pid>/`` and renamed to ``runs/<run_id>/`` (:func:`commit_run_dir`),
+so a directory ``runs/<run_id>/`` is always a finished run. ``runs.parquet`` is rebuilt from
+the finished run directories (:func:`rebuild_index`): a killed sweep never duplicates or loses
+a result.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import socket
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+#: Changes when a column or field changes meaning (docs/results.md).
+SCHEMA_VERSION = 1
+
+FRAGMENT_COLUMNS = ["body_id", "generation", "parent_id", "volume", "size", "mass",
+                    "x", "y", "z", "vx", "vy", "vz"]
+TIMESERIES_COLUMNS = ["time", "block_e_cum", "block_p", "kinetic", "potential", "elastic",
+                      "dissipated_normal", "dissipated_friction", "total", "contacts"]
+CONTACT_COLUMNS = ["time", "body_a", "body_b", "xa", "ya", "za", "xb", "yb", "zb",
+                   "px", "py", "pz", "normal_force", "tangential_force"]
+#: Outcome columns of runs.parquet, after run_id, point, repeat, seed and the swept keys.
+OUTCOME_COLUMNS = ["broke", "t_imp", "t_frac", "e_cum_final", "p_run", "n_fragments", "end_reason"]
+
+
+def _temporary(path: Path) -> Path:
+    return path.with_name(f".tmp-{path.name}-{socket.gethostname()}-{os.getpid()}")
+
+
+def _plain(value):
+    """``value`` with numpy scalars and arrays as Python numbers and lists, NaN as None."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [_plain(v) for v in value]
+    if isinstance(value, (np.bool_, bool)):
+        return bool(value)
+    if isinstance(value, (np.integer, int)):
+        return int(value)
+    if isinstance(value, (np.floating, float)):
+        return None if not math.isfinite(float(value)) else float(value)
+    return value
+
+
+def write_json(path: str | os.PathLike, data: dict) -> Path:
+    """Write ``data`` as indented JSON to ``path`` through a temporary file renamed when complete."""
+    path = Path(path)
+    tmp = _temporary(path)
+    with open(tmp, "w") as f:
+        json.dump(_plain(data), f, indent=2, allow_nan=False)
+        f.write("\n")
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+    return path
+
+
+def write_parquet(path: str | os.PathLike, frame: pd.DataFrame) -> Path:
+    """Write ``frame`` (without its index) to ``path`` through a temporary file renamed when complete."""
+    path = Path(path)
+    tmp = _temporary(path)
+    frame.to_parquet(tmp, index=False, engine="pyarrow")
+    os.replace(tmp, path)
+    return path
+
+
+def read_result(run_dir: str | os.PathLike) -> dict:
+    """The ``result.json`` of a run directory."""
+    with open(Path(run_dir) / "result.json") as f:
+        return json.load(f)
+
+
+def temporary_run_dir(runs_dir: Path, run_id: str) -> Path:
+    """A fresh ``runs/.tmp-<run_id>-<host>-<pid>/`` to write a sweep run into."""
+    tmp = _temporary(runs_dir / run_id)
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    tmp.mkdir(parents=True)
+    return tmp
+
+
+def commit_run_dir(tmp: Path, final: Path) -> bool:
+    """Rename the finished ``tmp`` run directory to ``final``; False (and ``tmp`` removed) if
+    ``final`` already exists, i.e. another attempt of the same run finished first."""
+    try:
+        os.rename(tmp, final)
+        return True
+    except OSError:
+        if not (final / "result.json").exists():
+            raise
+        shutil.rmtree(tmp, ignore_errors=True)
+        return False
+
+
+def remove_stale_temporaries(runs_dir: Path) -> list[Path]:
+    """Remove ``.tmp-*`` entries of ``runs_dir`` left by dead processes of this host; return them."""
+    host = socket.gethostname()
+    removed = []
+    for tmp in runs_dir.glob(".tmp-*"):
+        owner, _, pid = tmp.name.rpartition("-")
+        if not owner.endswith(f"-{host}") or not pid.isdigit() or _alive(int(pid)):
+            continue
+        shutil.rmtree(tmp, ignore_errors=True) if tmp.is_dir() else tmp.unlink(missing_ok=True)
+        removed.append(tmp)
+    return removed
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def run_row(result: dict, swept: dict, run_id: str, point: int, repeat: int, path: str) -> dict:
+    """The runs.parquet row of one finished run (docs/results.md)."""
+    outcome = result["outcome"]
+    row = {"run_id": run_id, "point": point, "repeat": repeat, "seed": result["seed"], **swept}
+    row.update({c: outcome[c] for c in OUTCOME_COLUMNS})
+    row.update({"wall_s": result["wall_s"], "path": path})
+    return row
+
+
+def index_frame(rows: list[dict], swept_keys: list[str]) -> pd.DataFrame:
+    """runs.parquet as a DataFrame: one row per run sorted by run_id, the documented columns."""
+    columns = ["run_id", "point", "repeat", "seed", *swept_keys, *OUTCOME_COLUMNS, "wall_s", "path"]
+    frame = pd.DataFrame(sorted(rows, key=lambda r: r["run_id"]), columns=columns)
+    for c in ("t_imp", "t_frac", "e_cum_final", "p_run", "wall_s"):
+        frame[c] = frame[c].astype("float64")
+    for c in ("point", "repeat", "n_fragments"):
+        frame[c] = frame[c].astype("int64")
+    frame["seed"] = frame["seed"].astype("uint64")
+    frame["broke"] = frame["broke"].astype("bool")
+    return frame
+
+
+def load_sweep(sweep_dir: str | os.PathLike) -> pd.DataFrame:
+    """``SWEEP_DIR/runs.parquet``: one row per finished run (docs/results.md)."""
+    path = Path(sweep_dir) / "runs.parquet"
+    if not path.exists():
+        raise ValueError(f"{sweep_dir}: no runs.parquet; not a sweep directory (or no run has finished)")
+    return pd.read_parquet(path)
+
+
+__all__ = ["SCHEMA_VERSION", "FRAGMENT_COLUMNS", "TIMESERIES_COLUMNS", "CONTACT_COLUMNS",
+           "OUTCOME_COLUMNS", "write_json", "write_parquet", "read_result", "temporary_run_dir",
+           "commit_run_dir", "remove_stale_temporaries", "run_row", "index_frame", "load_sweep"]

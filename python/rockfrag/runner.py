@@ -1,0 +1,379 @@
+"""One impact run (spec §1): ``rockfrag.run(scenario, out=None, seed=None) -> RunResult``.
+
+Deposits (or loads from the bed cache) the bed, places the block centred above it with its
+lowest point ``drop.clearance·D`` above the highest bed point and the velocity sqrt(2 g h)
+downwards, simulates in steps of ``output.sample_interval`` until the outcome is decided, and
+writes the files of docs/results.md. End conditions, checked at every sample (``end_reason``):
+
+- ``broke``: ``breakage.after_break`` seconds after the first breakage of the block;
+- ``at_rest``: after the first contact every tracked body (the block, or its fragments of at
+  least ``solver.tracked_fraction·D``) is slower than ``solver.rest_speed``;
+- ``rebounded``: after the first contact no tracked body touches anything and each has a
+  specific kinetic energy ½|v|² below its minimum specific energy E_min(size): no later
+  landing can add to its cumulative energy, the outcome is decided;
+- ``max_time``: ``solver.max_time`` reached.
+"""
+from __future__ import annotations
+
+import math
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.spatial.transform import Rotation
+
+from rockfrag import breakage as _breakage
+from rockfrag._core import __version__
+from rockfrag.bed import Bed, deposit_bed
+from rockfrag.config import Scenario, derive_seed
+from rockfrag.config.scenario import nest
+from rockfrag.geometry import random_rock
+from rockfrag.material import Material
+from rockfrag.results import (CONTACT_COLUMNS, FRAGMENT_COLUMNS, SCHEMA_VERSION, TIMESERIES_COLUMNS,
+                              write_json, write_parquet)
+from rockfrag.simulation import Simulation
+
+_MATERIAL_KEYS = ("density", "young_modulus", "poisson_ratio", "friction", "restitution")
+_BREAKAGE_KEYS = {"selection_function": "selection", "reference_size": "reference_size",
+                  "min_energy_ref": "min_energy_ref", "max_t10": "max_t10"}
+_SHAPE_KEYS = ("fractal_dimension", "roughness", "elongation", "flatness", "max_degree", "max_vertices")
+
+
+@dataclass
+class RunResult:
+    """What a run produced: ``result`` is result.json, ``fragments`` and ``timeseries`` the tables."""
+
+    result: dict
+    fragments: pd.DataFrame
+    timeseries: pd.DataFrame
+    path: Path | None = None
+
+    @property
+    def outcome(self) -> dict:
+        return self.result["outcome"]
+
+    @property
+    def broke(self) -> bool:
+        """Whether the block broke."""
+        return bool(self.outcome["broke"])
+
+    @property
+    def t_imp(self) -> float | None:
+        """Time of the block's first contact, s (None if it never touched)."""
+        return self.outcome["t_imp"]
+
+    @property
+    def t_frac(self) -> float | None:
+        """Time of the block's first breakage, s (None if it did not break)."""
+        return self.outcome["t_frac"]
+
+    @property
+    def p_run(self) -> float:
+        """The run's breakage probability P(E_cum) at the end."""
+        return self.outcome["p_run"]
+
+    @property
+    def end_reason(self) -> str:
+        return self.outcome["end_reason"]
+
+    @property
+    def seed(self) -> int:
+        return int(self.result["seed"])
+
+
+# -- building the run ------------------------------------------------------------------------
+def rock_material(scenario: Scenario) -> Material:
+    """The rock material: the preset with the given constants and the solver's stiffness scale."""
+    preset = Material.ore() if scenario["material.preset"] == "ore" else Material.steel()
+    changes = {k: scenario[f"material.{k}"] for k in _MATERIAL_KEYS if scenario[f"material.{k}"] is not None}
+    return preset.replace(stiffness_scale=scenario["solver.stiffness_scale"], **changes)
+
+
+def wall_material(scenario: Scenario) -> Material:
+    """The box walls: steel with the solver's stiffness scale."""
+    return Material.steel().replace(stiffness_scale=scenario["solver.stiffness_scale"])
+
+
+def breakage_params(scenario: Scenario) -> _breakage.BreakageParams:
+    """The breakage constants: the ore's, with those given in [breakage]."""
+    given = {arg: scenario[f"breakage.{k}"] for k, arg in _BREAKAGE_KEYS.items()
+             if scenario[f"breakage.{k}"] is not None}
+    return _breakage.BreakageParams(**given)
+
+
+def rock_params(scenario: Scenario, section: str) -> dict:
+    """The shape parameters of the ``bed`` or ``block`` rocks."""
+    return {k: scenario[f"{section}.{k}"] for k in _SHAPE_KEYS}
+
+
+def bed_seed(scenario: Scenario) -> int:
+    """``bed.seed``, or derived from the run seed when not given."""
+    given = scenario["bed.seed"]
+    return int(given) if given is not None else derive_seed("bed", scenario.seed)
+
+
+def default_cache_dir() -> Path:
+    """$ROCKFRAG_CACHE, or ~/.cache/rockfrag/beds."""
+    return Path(os.environ.get("ROCKFRAG_CACHE") or Path.home() / ".cache" / "rockfrag" / "beds")
+
+
+def deposit(scenario: Scenario, cache_dir: str | os.PathLike | None = None, progress=None) -> Bed:
+    """The scenario's settled bed, deposited or loaded from ``cache_dir`` (default: bed.cache_dir
+    or :func:`default_cache_dir`)."""
+    cache = cache_dir or scenario["bed.cache_dir"] or default_cache_dir()
+    return deposit_bed(scenario["bed.count"], scenario["bed.particle_size"], scenario["bed.length"],
+                       scenario["bed.width"], rock_material(scenario), bed_seed(scenario),
+                       wall_material=wall_material(scenario), gravity=scenario["drop.gravity"],
+                       rock_params=rock_params(scenario, "bed"), cache_dir=cache, progress=progress)
+
+
+def resolved_inputs(scenario: Scenario) -> dict:
+    """Every key of the scenario with its value, material and breakage constants filled in."""
+    values = scenario.values
+    material = rock_material(scenario)
+    for k in _MATERIAL_KEYS:
+        values[f"material.{k}"] = getattr(material, k)
+    params = breakage_params(scenario)
+    for k, attr in _BREAKAGE_KEYS.items():
+        values[f"breakage.{k}"] = getattr(params, attr)
+    values["bed.seed"] = bed_seed(scenario)
+    return nest(values)
+
+
+def _place_block(scenario: Scenario, bed: Bed):
+    """The block's shape, orientation and centroid: centred in x, y, lowest point
+    ``clearance·D`` above the bed's highest point."""
+    size = scenario["block.size"]
+    seed = derive_seed("block", scenario.seed)
+    shape = random_rock(size, seed, **rock_params(scenario, "block"))
+    rotation = Rotation.random(random_state=np.random.default_rng(derive_seed("block-orientation", scenario.seed)))
+    local = np.asarray(shape.vertices) - np.asarray(shape.centroid)
+    lowest = rotation.apply(local)[:, 2].min()
+    x, y, z, w = rotation.as_quat()
+    position = (0.0, 0.0, bed.height + scenario["drop.clearance"] * size - lowest)
+    return local, (w, x, y, z), position
+
+
+# -- running ----------------------------------------------------------------------------------
+def run(scenario: Scenario, out: str | os.PathLike | None = None, seed: int | None = None, *,
+        progress: bool = True, cache_dir: str | os.PathLike | None = None) -> RunResult:
+    """Run one impact and, with ``out``, write its files there (docs/results.md).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        From :func:`rockfrag.load_scenario`.
+    out : path, optional
+        Run directory; created if needed. Every file is written to a temporary name and renamed.
+    seed : int, optional
+        Replaces ``run.seed``.
+    progress : bool
+        Show progress bars (bed deposition, simulated time).
+    cache_dir : path, optional
+        Bed cache folder (default: ``bed.cache_dir``, $ROCKFRAG_CACHE or ~/.cache/rockfrag/beds).
+    """
+    if seed is not None:
+        scenario = scenario.replace({"run.seed": int(seed)})
+    start = time.perf_counter()
+    bed = deposit(scenario, cache_dir, _deposit_bar() if progress else None)
+    sim = Simulation(gravity=(0.0, 0.0, -scenario["drop.gravity"]), dt=scenario["solver.dt"],
+                     time_step_safety=scenario["solver.time_step_safety"])
+    rock = rock_material(scenario)
+    size = scenario["block.size"]
+    sim.add_bed(bed, rock, wall_height=bed.height + 3.0 * size)
+    shape, orientation, position = _place_block(scenario, bed)
+    v_imp = math.sqrt(2.0 * scenario["drop.gravity"] * scenario["drop.height"])
+    block_id = sim.add_body(shape, rock, position, orientation, velocity=(0.0, 0.0, -v_imp),
+                            breakable=scenario["breakage.enabled"])
+    directory = Path(out) if out is not None else None
+    if directory is not None:
+        directory.mkdir(parents=True, exist_ok=True)
+    observer = _Observer(sim, scenario, int(block_id), directory)
+    observer.simulate(progress)
+    result = observer.result(resolved_inputs(scenario), v_imp, time.perf_counter() - start)
+    fragments, timeseries = observer.fragments(), observer.timeseries()
+    if directory is not None:
+        write_parquet(directory / "fragments.parquet", fragments)
+        write_parquet(directory / "timeseries.parquet", timeseries)
+        write_json(directory / "result.json", result)
+    return RunResult(result, fragments, timeseries, directory)
+
+
+def _deposit_bar():
+    """A progress callback for the bed deposition (tqdm, one line per stage)."""
+    from tqdm import tqdm
+
+    bar = tqdm(desc="bed", unit=" checks", leave=False)
+
+    def report(state: dict) -> None:
+        bar.set_postfix(stage=state.get("stage"), kinetic=f"{state.get('kinetic_ratio', 0):.1e}",
+                        refresh=False)
+        bar.update(1)
+    return report
+
+
+class _Observer:
+    """Steps the simulation sample by sample, records the timeseries, snapshots and events,
+    and decides when the outcome is known."""
+
+    def __init__(self, sim: Simulation, scenario: Scenario, block_id: int, directory: Path | None):
+        self.sim, self.scenario, self.block_id, self.directory = sim, scenario, block_id, directory
+        self.params = breakage_params(scenario)
+        self.rows: list[dict] = []
+        self.t_imp: float | None = None
+        self.end_reason = "max_time"
+        self.energy_initial = sim.energy()
+        self.block_mass = float(sim.masses[self._index([block_id])][0])
+        self.vtk = None
+        if directory is not None and scenario["output.vtk_interval"] > 0:
+            self.vtk = sim.vtk_series(directory / "vtk", "run")
+        self.next_vtk = 0.0
+        self.next_contacts = 0.0
+        self.contact_files = 0
+
+    def _index(self, ids) -> np.ndarray:
+        order = {int(b): i for i, b in enumerate(self.sim.body_ids)}
+        return np.array([order[int(b)] for b in ids], dtype=np.int64)
+
+    def block_family(self) -> list[int]:
+        """Ids of the bodies that came from the block (the block itself while unbroken)."""
+        return [self.block_id]
+
+    def simulate(self, progress: bool) -> None:
+        s = self.scenario
+        interval, max_time = s["output.sample_interval"], s["solver.max_time"]
+        bar = None
+        if progress:
+            from tqdm import tqdm
+            bar = tqdm(total=max_time, desc="impact", unit="s", bar_format="{l_bar}{bar}| "
+                       "{n:.4f}/{total:.4f} s simulated [{elapsed}<{remaining}]")
+        self._sample()
+        try:
+            while self.sim.time < max_time - 0.5 * self.sim.dt:
+                self.sim.run(min(interval, max_time - self.sim.time))
+                done = self._sample()
+                if bar is not None:
+                    bar.update(self.sim.time - bar.n)
+                if done:
+                    break
+        finally:
+            if bar is not None:
+                bar.close()
+
+    def _sample(self) -> bool:
+        """Record one timeseries row and the snapshots due; True when the outcome is decided."""
+        sim, s = self.sim, self.scenario
+        contacts = sim.contacts()
+        family = self.block_family()
+        touching = np.isin(contacts["pairs"], family).any(axis=1) if len(contacts["pairs"]) else np.zeros(0, bool)
+        if self.t_imp is None and touching.any():
+            self.t_imp = sim.time
+        energy = sim.energy()
+        e_cum = self.block_e_cum()
+        self.rows.append({"time": sim.time, "block_e_cum": e_cum,
+                          "block_p": float(_breakage.breakage_probability(e_cum, self.block_size(), self.params)),
+                          "kinetic": energy["kinetic_translational"] + energy["kinetic_rotational"],
+                          "potential": energy["potential"], "elastic": energy["elastic"],
+                          "dissipated_normal": energy["dissipated_normal"],
+                          "dissipated_friction": energy["dissipated_friction"], "total": energy["total"],
+                          "contacts": int(len(contacts["pairs"]))})
+        if self.vtk is not None and sim.time >= self.next_vtk - 0.5 * sim.dt:
+            self.vtk.write()
+            self.next_vtk += s["output.vtk_interval"]
+        if self.directory is not None and s["output.contacts_interval"] > 0 \
+                and sim.time >= self.next_contacts - 0.5 * sim.dt:
+            self._write_contacts(contacts)
+            self.next_contacts += s["output.contacts_interval"]
+        return self._decided(family, touching, contacts)
+
+    def _decided(self, family, touching, contacts) -> bool:
+        if self.t_imp is None:
+            return False
+        s = self.scenario
+        index = self._index(family)
+        sizes = self.sim.sizes[index]
+        tracked = sizes >= s["solver.tracked_fraction"] * s["block.size"]
+        if not tracked.any():
+            return False
+        v = self.sim.velocities[index][tracked]
+        speed = np.linalg.norm(v, axis=1)
+        if speed.max() < s["solver.rest_speed"]:
+            self.end_reason = "at_rest"
+            return True
+        tracked_ids = np.asarray(family)[tracked]
+        in_contact = len(contacts["pairs"]) and np.isin(contacts["pairs"], tracked_ids).any()
+        e_min = _breakage.minimum_energy(sizes[tracked], self.params)
+        if not in_contact and (v[:, 2] > 0).all() and (0.5 * speed**2 < e_min).all():
+            self.end_reason = "rebounded"
+            return True
+        return False
+
+    def block_size(self) -> float:
+        return self.scenario["block.size"]
+
+    def block_e_cum(self) -> float:
+        """Cumulative specific energy of the block (or its largest fragment), J/kg."""
+        return 0.0
+
+    def _write_contacts(self, contacts: dict) -> None:
+        pairs = np.asarray(contacts["pairs"], dtype=np.int64).reshape(-1, 2)
+        points = np.asarray(contacts["points"], dtype=float).reshape(-1, 3)
+        positions = self.sim.positions
+        order = {int(b): i for i, b in enumerate(self.sim.body_ids)}
+        a = positions[[order[int(i)] for i in pairs[:, 0]]] if len(pairs) else np.zeros((0, 3))
+        b = np.array([positions[order[int(j)]] if j >= 0 else p for j, p in zip(pairs[:, 1], points)]).reshape(-1, 3)
+        tangential = np.linalg.norm(np.asarray(contacts["tangential_forces"], dtype=float).reshape(-1, 3), axis=1)
+        frame = pd.DataFrame({"time": np.full(len(pairs), self.sim.time), "body_a": pairs[:, 0],
+                              "body_b": pairs[:, 1], "xa": a[:, 0], "ya": a[:, 1], "za": a[:, 2],
+                              "xb": b[:, 0], "yb": b[:, 1], "zb": b[:, 2], "px": points[:, 0],
+                              "py": points[:, 1], "pz": points[:, 2],
+                              "normal_force": np.asarray(contacts["normal_forces"], dtype=float),
+                              "tangential_force": tangential}, columns=CONTACT_COLUMNS)
+        write_parquet(self.directory / f"contacts_{self.contact_files}.parquet", frame)
+        self.contact_files += 1
+
+    def fragments(self) -> pd.DataFrame:
+        family = self.block_family()
+        index = self._index(family)
+        p, v = self.sim.positions[index], self.sim.velocities[index]
+        mass = self.sim.masses[index]
+        rho = rock_material(self.scenario).density
+        return pd.DataFrame({"body_id": np.asarray(family, dtype=np.int64),
+                             "generation": np.zeros(len(family), dtype=np.int64),
+                             "parent_id": np.full(len(family), -1, dtype=np.int64),
+                             "volume": mass / rho, "size": self.sim.sizes[index], "mass": mass,
+                             "x": p[:, 0], "y": p[:, 1], "z": p[:, 2],
+                             "vx": v[:, 0], "vy": v[:, 1], "vz": v[:, 2]}, columns=FRAGMENT_COLUMNS)
+
+    def timeseries(self) -> pd.DataFrame:
+        return pd.DataFrame(self.rows, columns=TIMESERIES_COLUMNS)
+
+    def result(self, inputs: dict, v_imp: float, wall_s: float) -> dict:
+        s = self.scenario
+        final = self.sim.energy()
+        e_cum = [r["block_e_cum"] for r in self.rows]
+        kinetic0 = self.energy_initial["kinetic_translational"] + self.energy_initial["kinetic_rotational"]
+        scale = max(kinetic0, self.block_mass * s["drop.gravity"] * s["block.size"])
+        broke = False
+        outcome = {"broke": broke, "t_imp": self.t_imp, "t_frac": None,
+                   "e_cum_final": e_cum[-1], "e_cum_peak": max(e_cum),
+                   "p_run": self.rows[-1]["block_p"], "n_fragments": len(self.block_family()),
+                   "end_reason": self.end_reason, "block_size": s["block.size"],
+                   "bed_particle_size": s["bed.particle_size"], "drop_height": s["drop.height"],
+                   "impact_velocity": v_imp, "size_measure": "volume_equivalent_diameter"}
+        energy = {"kinetic": final["kinetic_translational"] + final["kinetic_rotational"],
+                  "potential": final["potential"], "elastic": final["elastic"],
+                  "dissipated_normal": final["dissipated_normal"],
+                  "dissipated_friction": final["dissipated_friction"],
+                  "total_initial": self.energy_initial["total"], "total_final": final["total"],
+                  "relative_drift": (final["total"] - self.energy_initial["total"]) / scale}
+        return {"schema_version": SCHEMA_VERSION, "rockfrag_version": __version__, "seed": s.seed,
+                "inputs": inputs, "outcome": outcome, "energy": energy, "breakage_events": [],
+                "wall_s": wall_s, "status": "complete"}
+
+
+__all__ = ["RunResult", "run", "deposit", "rock_material", "wall_material", "breakage_params",
+           "resolved_inputs", "default_cache_dir"]

@@ -1,0 +1,130 @@
+"""``rockfrag run`` on a tiny scenario: the files of docs/results.md, consistent and reproducible."""
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import rockfrag
+from rockfrag import breakage
+from rockfrag.results import CONTACT_COLUMNS, FRAGMENT_COLUMNS, TIMESERIES_COLUMNS
+
+DATA = Path(__file__).parent / "data"
+OUTCOME_KEYS = {"broke", "t_imp", "t_frac", "e_cum_final", "e_cum_peak", "p_run", "n_fragments", "end_reason",
+                "block_size", "bed_particle_size", "drop_height", "impact_velocity", "size_measure"}
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("beds")
+
+
+@pytest.fixture(scope="module")
+def first(tmp_path_factory, cache):
+    out = tmp_path_factory.mktemp("run") / "a"
+    scenario = rockfrag.load_scenario(DATA / "run_tiny.toml")
+    return rockfrag.run(scenario, out=out, progress=False, cache_dir=cache), out
+
+
+def test_every_documented_file_is_written(first):
+    result, out = first
+    names = sorted(p.name for p in out.iterdir())
+    assert {"result.json", "fragments.parquet", "timeseries.parquet", "vtk"} <= set(names)
+    assert not [n for n in names if n.startswith(".tmp")]
+    assert sorted(p.name for p in out.glob("contacts_*.parquet"))[0] == "contacts_0.parquet"
+    assert (out / "vtk" / "run.pvd").exists() and list((out / "vtk").glob("*.vtu"))
+
+
+def test_result_json_has_the_documented_schema(first):
+    _, out = first
+    r = json.loads((out / "result.json").read_text())
+    assert r["schema_version"] == 1 and r["status"] == "complete" and r["rockfrag_version"] == rockfrag.__version__
+    assert set(r["outcome"]) == OUTCOME_KEYS
+    assert set(r["energy"]) == {"kinetic", "potential", "elastic", "dissipated_normal", "dissipated_friction",
+                                "total_initial", "total_final", "relative_drift"}
+    inputs = r["inputs"]
+    assert inputs["block"]["size"] == 0.3 and inputs["run"]["seed"] == 3 == r["seed"]
+    assert inputs["material"]["density"] == rockfrag.Material.ore().density        # preset filled in
+    assert inputs["bed"]["seed"] is not None and r["wall_s"] > 0
+
+
+def test_tables_have_the_documented_columns(first):
+    _, out = first
+    assert list(pd.read_parquet(out / "fragments.parquet").columns) == FRAGMENT_COLUMNS
+    ts = pd.read_parquet(out / "timeseries.parquet")
+    assert list(ts.columns) == TIMESERIES_COLUMNS and ts["time"].is_monotonic_increasing
+    assert list(pd.read_parquet(out / "contacts_0.parquet").columns) == CONTACT_COLUMNS
+
+
+def test_outcome_is_consistent_with_events_and_tables(first):
+    result, out = first
+    o, r = result.outcome, result.result
+    events = r["breakage_events"]
+    assert o["broke"] == bool(events) == result.broke
+    fragments = pd.read_parquet(out / "fragments.parquet")
+    assert o["n_fragments"] == len(fragments)
+    if events:
+        assert o["t_frac"] == events[0]["time"] and o["t_imp"] <= o["t_frac"]
+        assert o["end_reason"] == "broke"
+    else:
+        assert o["t_frac"] is None and (fragments["generation"] == 0).all() and o["end_reason"] != "broke"
+    block_mass = rockfrag.Material.ore().density * math.pi * 0.3**3 / 6
+    assert fragments["mass"].sum() == pytest.approx(block_mass, rel=1e-9)
+    ts = pd.read_parquet(out / "timeseries.parquet")
+    assert o["e_cum_final"] == ts["block_e_cum"].iloc[-1] and o["e_cum_peak"] == ts["block_e_cum"].max()
+    assert o["p_run"] == pytest.approx(breakage.breakage_probability(o["e_cum_final"], 0.3))
+    assert o["impact_velocity"] == pytest.approx(math.sqrt(2 * 9.81 * 2.0))
+    assert o["t_imp"] is not None and 0 < o["t_imp"] < 0.15   # 3 mm gap at 6.3 m/s, then the bed
+    # the block was moving down at sqrt(2 g h) at t = 0: its kinetic energy is the first row's
+    assert ts["kinetic"].iloc[0] == pytest.approx(0.5 * block_mass * 2 * 9.81 * 2.0, rel=1e-9)
+    assert abs(r["energy"]["relative_drift"]) < 0.05
+
+
+def test_same_seed_gives_identical_files(first, tmp_path, cache):
+    _, out = first
+    again = tmp_path / "b"
+    rockfrag.run(rockfrag.load_scenario(DATA / "run_tiny.toml"), out=again, progress=False, cache_dir=cache)
+    for name in ["fragments.parquet", "timeseries.parquet", "contacts_0.parquet"]:
+        assert (out / name).read_bytes() == (again / name).read_bytes(), name
+    a, b = (json.loads((d / "result.json").read_text()) for d in (out, again))
+    a.pop("wall_s"), b.pop("wall_s")
+    assert a == b
+    vtu = sorted(p.name for p in (out / "vtk").iterdir())
+    assert vtu == sorted(p.name for p in (again / "vtk").iterdir())
+    assert all((out / "vtk" / n).read_bytes() == (again / "vtk" / n).read_bytes() for n in vtu)
+
+
+def test_another_seed_gives_another_run(first, tmp_path, cache):
+    result, _ = first
+    other = rockfrag.run(rockfrag.load_scenario(DATA / "run_tiny.toml"), seed=4, progress=False, cache_dir=cache)
+    assert other.seed == 4 and other.result["inputs"]["bed"]["seed"] != result.result["inputs"]["bed"]["seed"]
+    assert not np.array_equal(other.timeseries["kinetic"].to_numpy()[:5], result.timeseries["kinetic"].to_numpy()[:5]) \
+        or other.t_imp != result.t_imp
+
+
+def _cli(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "rockfrag.cli", *args], capture_output=True, text=True, **kw)
+
+
+def test_cli_run_writes_the_run(tmp_path, cache):
+    proc = _cli("run", str(DATA / "run_tiny.toml"), "--out", str(tmp_path / "cli"), "--seed", "5", "--quiet",
+                env={**__import__("os").environ, "ROCKFRAG_CACHE": str(cache)})
+    assert proc.returncode == 0, proc.stderr
+    assert "broke = " in proc.stdout
+    assert json.loads((tmp_path / "cli" / "result.json").read_text())["seed"] == 5
+
+
+def test_cli_refuses_a_bad_scenario_with_exit_2_and_no_traceback(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[block]\nsize = -1.0\n[drop]\nheight = -2.0\n")
+    proc = _cli("run", str(bad), "--out", str(tmp_path / "never"))
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 2 and "block.size = -1.0" in lines[0] and "drop.height = -2.0" in lines[1]
+    assert "Traceback" not in proc.stderr and not (tmp_path / "never").exists()
+    check = _cli("check", str(bad))
+    assert check.returncode == 2 and "block.size" in check.stderr
