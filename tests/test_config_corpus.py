@@ -15,6 +15,7 @@ CORPUS = [
     ("restitution above one", "[material]\nrestitution = 1.5", "run", ["material.restitution", "1.5", "(0, 1]"]),
     ("negative friction", "[material]\nfriction = -0.1", "run", ["material.friction", "-0.1", ">= 0"]),
     ("poisson ratio 0.5", "[material]\npoisson_ratio = 0.5", "run", ["material.poisson_ratio", "0.5"]),
+    ("steel cannot break", '[material]\npreset = "steel"', "run", ["material.preset", '"steel"', "breakage.enabled"]),
     ("unknown preset", '[material]\npreset = "granite"', "run", ["material.preset", '"granite"', '"ore"']),
     ("negative density", "[material]\ndensity = -2930.0", "run", ["material.density", "-2930.0"]),
     ("negative bed particle size", "[bed]\nparticle_size = -0.2", "run", ["bed.particle_size", "-0.2"]),

@@ -6,5 +6,8 @@ Sub-packages: ``rockfrag.geometry`` (convex polyhedra, rock shapes, tessellation
 from rockfrag._core import __version__
 from rockfrag.config import load_scenario
 from rockfrag.material import Material
+from rockfrag.results import load_sweep
+from rockfrag.runner import RunResult, run
+from rockfrag.sweeper import sweep
 
-__all__ = ["__version__", "Material", "load_scenario"]
+__all__ = ["__version__", "Material", "load_scenario", "load_sweep", "run", "RunResult", "sweep"]

@@ -9,7 +9,7 @@ from rockfrag import __version__
 
 #: Modules that add sub-commands: each defines ``register(subparsers)`` which adds its
 #: parser(s) and sets ``func`` (called with the parsed args, returns an exit code).
-COMMAND_MODULES: list[str] = ["rockfrag.model_cli", "rockfrag.analysis.cli"]
+COMMAND_MODULES: list[str] = ["rockfrag.model_cli", "rockfrag.analysis.cli", "rockfrag.cli_run", "rockfrag.cli_sweep"]
 
 
 def build_parser() -> argparse.ArgumentParser:

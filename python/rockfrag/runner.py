@@ -37,8 +37,6 @@ from rockfrag.results import (CONTACT_COLUMNS, FRAGMENT_COLUMNS, SCHEMA_VERSION,
 from rockfrag.simulation import Simulation
 
 _MATERIAL_KEYS = ("density", "young_modulus", "poisson_ratio", "friction", "restitution")
-_BREAKAGE_KEYS = {"selection_function": "selection", "reference_size": "reference_size",
-                  "min_energy_ref": "min_energy_ref", "max_t10": "max_t10"}
 _SHAPE_KEYS = ("fractal_dimension", "roughness", "elongation", "flatness", "max_degree", "max_vertices")
 
 
@@ -97,11 +95,9 @@ def wall_material(scenario: Scenario) -> Material:
     return Material.steel().replace(stiffness_scale=scenario["solver.stiffness_scale"])
 
 
-def breakage_params(scenario: Scenario) -> _breakage.BreakageParams:
-    """The breakage constants: the ore's, with those given in [breakage]."""
-    given = {arg: scenario[f"breakage.{k}"] for k, arg in _BREAKAGE_KEYS.items()
-             if scenario[f"breakage.{k}"] is not None}
-    return _breakage.BreakageParams(**given)
+def breakage_params(scenario: Scenario) -> _breakage.BreakageParams | None:
+    """The breakage constants of the material preset (the ore's; steel has none)."""
+    return _breakage.BreakageParams.ore() if scenario["material.preset"] == "ore" else None
 
 
 def rock_params(scenario: Scenario, section: str) -> dict:
@@ -137,10 +133,13 @@ def resolved_inputs(scenario: Scenario) -> dict:
     for k in _MATERIAL_KEYS:
         values[f"material.{k}"] = getattr(material, k)
     params = breakage_params(scenario)
-    for k, attr in _BREAKAGE_KEYS.items():
-        values[f"breakage.{k}"] = getattr(params, attr)
+    constants = None if params is None else {
+        "selection": params.selection, "reference_size": params.reference_size,
+        "min_energy_ref": params.min_energy_ref, "max_t10": params.max_t10, "tn": params.tn}
     values["bed.seed"] = bed_seed(scenario)
-    return nest(values)
+    inputs = nest(values)
+    inputs["breakage"]["constants"] = constants
+    return inputs
 
 
 def _place_block(scenario: Scenario, bed: Bed):
@@ -177,6 +176,7 @@ def run(scenario: Scenario, out: str | os.PathLike | None = None, seed: int | No
     """
     if seed is not None:
         scenario = scenario.replace({"run.seed": int(seed)})
+    _engine_threads(scenario["solver.threads"])
     start = time.perf_counter()
     bed = deposit(scenario, cache_dir, _deposit_bar() if progress else None)
     sim = Simulation(gravity=(0.0, 0.0, -scenario["drop.gravity"]), dt=scenario["solver.dt"],
@@ -200,6 +200,14 @@ def run(scenario: Scenario, out: str | os.PathLike | None = None, seed: int | No
         write_parquet(directory / "timeseries.parquet", timeseries)
         write_json(directory / "result.json", result)
     return RunResult(result, fragments, timeseries, directory)
+
+
+def _engine_threads(threads: int) -> None:
+    """Ask for ``threads`` engine threads (0: all cores) unless RAYON_NUM_THREADS is set; the
+    engine's thread pool reads it when first used, so this counts in a fresh process only
+    (``rockfrag run``; sweep workers use 1)."""
+    if threads > 0:
+        os.environ.setdefault("RAYON_NUM_THREADS", str(threads))
 
 
 def _deposit_bar():
@@ -305,7 +313,8 @@ class _Observer:
             return True
         tracked_ids = np.asarray(family)[tracked]
         in_contact = len(contacts["pairs"]) and np.isin(contacts["pairs"], tracked_ids).any()
-        e_min = _breakage.minimum_energy(sizes[tracked], self.params)
+        # without breakage constants (steel) any rebound ends the run
+        e_min = _breakage.minimum_energy(sizes[tracked], self.params) if self.params else np.inf
         if not in_contact and (v[:, 2] > 0).all() and (0.5 * speed**2 < e_min).all():
             self.end_reason = "rebounded"
             return True

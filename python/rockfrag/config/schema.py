@@ -115,7 +115,8 @@ SECTIONS: dict[str, str] = {
     "bed": "the container and the bed of rocks of size d",
     "block": "the falling block of size D",
     "drop": "the drop",
-    "breakage": "the breakage model (spec §4)",
+    "breakage": "the breakage model (spec §4); its constants (S, d_ref, E_min,ref, A, t_n) are the "
+                "material preset's",
     "solver": "time step, stiffness, end conditions",
     "output": "what a run records besides result.json, fragments.parquet and timeseries.parquet",
     "sweep": "only in sweep files: the sweep seed and the repeats per grid point",
@@ -163,14 +164,6 @@ KEYS: tuple[Key, ...] = (
         "point at t = 0, as a fraction of block.size", Range(0.0, 1.0, low_open=True)),
     Key("drop", "gravity", float, 9.81, "m/s²", "gravitational acceleration g", POSITIVE),
     Key("breakage", "enabled", bool, True, "-", "whether the block (and its fragments) can break"),
-    Key("breakage", "selection_function", float, None, "kg/J", "S (default: the ore's, 0.002)",
-        POSITIVE, nullable=True),
-    Key("breakage", "reference_size", float, None, "m", "d_ref (default: the ore's, 0.005)", POSITIVE,
-        nullable=True),
-    Key("breakage", "min_energy_ref", float, None, "J/kg", "E_min,ref at d_ref (default: the ore's, 100)",
-        NON_NEGATIVE, nullable=True),
-    Key("breakage", "max_t10", float, None, "-", "A, the largest t10 (default: the ore's, 0.67)",
-        UNIT_OPEN_CLOSED, nullable=True),
     Key("breakage", "energy_partition", str, "compliance", "-", "how a contact's loading work is "
         "shared: in proportion to compliance, or in full to each body", choices=("compliance", "full")),
     Key("breakage", "min_fragment_fraction", float, 0.05, "-", "smallest simulated fragment, as a "
@@ -193,7 +186,8 @@ KEYS: tuple[Key, ...] = (
         "when all are slower than this", POSITIVE),
     Key("solver", "tracked_fraction", float, 0.2, "-", "fragments at least this fraction of "
         "block.size count for the end conditions", UNIT_OPEN_CLOSED),
-    Key("solver", "threads", int, 1, "-", "engine threads (0: all cores; sweeps use 1 per worker)",
+    Key("solver", "threads", int, 0, "-", "engine threads of a run (0: all cores; every sweep worker "
+        "uses 1; RAYON_NUM_THREADS, when set, wins)",
         Range(0, 1024), sweepable=False),
     Key("output", "sample_interval", float, 2e-4, "s", "simulated time between timeseries rows "
         "(and end-condition checks)", POSITIVE),

@@ -156,6 +156,9 @@ def check_combination(values: dict, where: str = "") -> list[str]:
             problems.append(f"{name} = {show(out[name])}: must be >= {need:g} m, the box must hold "
                             f"the block (block.size = {show(block)}) and two bed rocks "
                             f"(bed.particle_size = {show(d)})")
+    if out["material.preset"] != "ore" and out["breakage.enabled"]:
+        problems.append(f"material.preset = {show(out['material.preset'])}: has no breakage constants; "
+                        'use "ore" or set breakage.enabled = false')
     if out["output.sample_interval"] > out["solver.max_time"]:
         problems.append(f"output.sample_interval = {show(out['output.sample_interval'])}: must be <= "
                         f"solver.max_time = {show(out['solver.max_time'])} s")
