@@ -3,7 +3,10 @@
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use rockfrag_core::breakage::{self, ProgenyCurve};
+use pyo3::types::{PyDict, PyList};
+use rockfrag_core::breakage::{self, BreakageSettings, FinesPolicy, ProgenyCurve};
+use rockfrag_core::dynamics::EnergyPartition;
+use rockfrag_core::simulation::Simulation;
 use rockfrag_core::material::{BreakageParams, TnCoefficient};
 
 /// Breakage constants of a material (spec §4, §8).
@@ -181,6 +184,115 @@ fn breakage_progeny<'py>(
         None => curve.nodes(),
     };
     Ok((PyArray1::from_vec(py, x), PyArray1::from_vec(py, y)))
+}
+
+/// The partition named `name` ("compliance" or "full").
+pub fn energy_partition(name: &str) -> PyResult<EnergyPartition> {
+    match name {
+        "compliance" => Ok(EnergyPartition::Compliance),
+        "full" => Ok(EnergyPartition::Full),
+        _ => Err(PyValueError::new_err(format!("energy_partition = {name:?} is not allowed: must be \"compliance\" or \"full\""))),
+    }
+}
+
+/// The fines policy named `name` ("absorb" or "book").
+pub fn fines_policy(name: &str) -> PyResult<FinesPolicy> {
+    match name {
+        "absorb" => Ok(FinesPolicy::Absorb),
+        "book" => Ok(FinesPolicy::Book),
+        _ => Err(PyValueError::new_err(format!("fines = {name:?} is not allowed: must be \"absorb\" or \"book\""))),
+    }
+}
+
+/// `Simulation.enable_breakage(...)`: switch the breakage model on with these settings.
+#[allow(clippy::too_many_arguments)]
+pub fn enable_breakage(
+    sim: &mut Simulation,
+    seed: u64,
+    energy_partition: &str,
+    min_fragment_fraction: f64,
+    fines: &str,
+    probe: bool,
+    inherit_damage: f64,
+) -> PyResult<()> {
+    let settings = BreakageSettings {
+        seed,
+        energy_partition: self::energy_partition(energy_partition)?,
+        min_fragment_fraction,
+        fines: fines_policy(fines)?,
+        probe,
+        inherit_damage,
+    };
+    sim.enable_breakage(settings).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+fn model(sim: &Simulation) -> PyResult<&breakage::BreakageModel> {
+    sim.breakage.as_ref().ok_or_else(|| PyValueError::new_err("breakage is not enabled: call enable_breakage() first"))
+}
+
+/// `Simulation.breakage_events()`: one dict per breakage.
+pub fn events<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    for e in model(sim)?.events() {
+        let d = PyDict::new(py);
+        d.set_item("time", e.time)?;
+        d.set_item("parent_id", e.parent_id)?;
+        d.set_item("parent_size", e.parent_size)?;
+        d.set_item("e_cum", e.e_cum)?;
+        d.set_item("t10", e.t10)?;
+        d.set_item("contact_point", e.contact_point.to_array())?;
+        d.set_item("fragment_ids", e.fragment_ids.clone())?;
+        d.set_item("fragment_sizes", e.fragment_sizes.clone())?;
+        d.set_item("fines_volume", e.fines_volume)?;
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
+/// `Simulation.breakage_state()`: E_cum, P(E_cum), strength and generation of every body in
+/// `body_ids()` order (NaN / −1 for bodies the model does not follow).
+pub fn state<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py, PyDict>> {
+    let m = model(sim)?;
+    let w = &sim.world;
+    let (mut e_cum, mut p, mut u, mut generation) = (vec![], vec![], vec![], vec![]);
+    for (i, id) in w.body_ids().iter().enumerate() {
+        let params = w.materials()[w.body_materials()[i]].breakage.as_ref();
+        match (m.body(*id), params) {
+            (Some(b), Some(params)) => {
+                e_cum.push(b.damage.e_cum);
+                p.push(b.damage.probability(w.sizes()[i], params));
+                u.push(b.damage.strength);
+                generation.push(b.generation as i64);
+            }
+            _ => {
+                e_cum.push(f64::NAN);
+                p.push(f64::NAN);
+                u.push(f64::NAN);
+                generation.push(-1);
+            }
+        }
+    }
+    let d = PyDict::new(py);
+    d.set_item("e_cum", PyArray1::from_vec(py, e_cum))?;
+    d.set_item("probability", PyArray1::from_vec(py, p))?;
+    d.set_item("strength", PyArray1::from_vec(py, u))?;
+    d.set_item("generation", PyArray1::from_vec(py, generation))?;
+    Ok(d)
+}
+
+/// `Simulation.e_cum_history()`: (times, E_cum) of the tracked block (then its largest fragment).
+pub fn history<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    let (t, e): (Vec<f64>, Vec<f64>) = model(sim)?.e_cum_history().iter().copied().unzip();
+    Ok((PyArray1::from_vec(py, t), PyArray1::from_vec(py, e)))
+}
+
+/// `Simulation.track_breakage(id)`: record E_cum(t) of body `id`.
+pub fn track(sim: &mut Simulation, id: u64) -> PyResult<()> {
+    if sim.world.body_index(id).is_none() {
+        return Err(PyValueError::new_err(format!("body id {id} does not exist")));
+    }
+    sim.breakage.as_mut().ok_or_else(|| PyValueError::new_err("breakage is not enabled: call enable_breakage() first"))?.track(id);
+    Ok(())
 }
 
 /// Add this layer's classes and functions to `rockfrag._core`.

@@ -1,30 +1,11 @@
 //! Python binding of the drop-weight scenario (`rockfrag.scenarios.drop_weight` drives it).
-use crate::breakage::PyBreakageParams;
+use crate::breakage::{energy_partition, fines_policy, PyBreakageParams};
 use crate::material::PyMaterial;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rockfrag_core::breakage::{BreakageSettings, FinesPolicy};
-use rockfrag_core::dynamics::EnergyPartition;
+use rockfrag_core::breakage::BreakageSettings;
 use rockfrag_core::scenario::drop_weight::{drop_weight, DropWeightSettings};
-
-/// The partition named `name` ("compliance" or "full").
-pub fn energy_partition(name: &str) -> PyResult<EnergyPartition> {
-    match name {
-        "compliance" => Ok(EnergyPartition::Compliance),
-        "full" => Ok(EnergyPartition::Full),
-        _ => Err(PyValueError::new_err(format!("energy_partition = {name:?} is not allowed: must be \"compliance\" or \"full\""))),
-    }
-}
-
-/// The fines policy named `name` ("absorb" or "book").
-pub fn fines_policy(name: &str) -> PyResult<FinesPolicy> {
-    match name {
-        "absorb" => Ok(FinesPolicy::Absorb),
-        "book" => Ok(FinesPolicy::Book),
-        _ => Err(PyValueError::new_err(format!("fines = {name:?} is not allowed: must be \"absorb\" or \"book\""))),
-    }
-}
 
 /// One drop-weight run (spec §7); returns a dict of what it measured. The GIL is released.
 #[pyfunction]
