@@ -20,7 +20,7 @@ def _cube_drop(seed, probe):
     corners = np.array(list(itertools.product([-A / 2, A / 2], repeat=3)))
     block = sim.add_body(corners, ore, (0.0, 0.0, A / 2 + 1e-4), velocity=(0.0, 0.0, -V), breakable=True)
     sim.enable_breakage(seed=seed, energy_partition="full", min_fragment_fraction=0.3, probe=probe)
-    mass = sim.masses()[0]
+    mass = sim.masses[0]
     sim.run(6e-4)
     return sim, block, mass
 
@@ -44,9 +44,9 @@ def test_a_weak_block_breaks_with_conserved_mass_and_an_event():
     sim, block, mass = _cube_drop(seed, probe=False)
     events = sim.breakage_events()
     assert events and events[0]["parent_id"] == block
-    ids = set(sim.body_ids().tolist())
+    ids = set(sim.body_ids.tolist())
     assert set(events[0]["fragment_ids"]) <= ids or len(events) > 1
-    assert sim.masses().sum() == pytest.approx(mass, rel=1e-12)
+    assert sim.masses.sum() == pytest.approx(mass, rel=1e-12)
     assert 0 < events[0]["t10"] <= 0.67
     with pytest.raises(ValueError, match="fines"):
         sim.enable_breakage(fines="lose")

@@ -186,6 +186,39 @@ class Simulation:
         """Wall-clock seconds spent so far in each phase of the step."""
         return self._sim.timings()
 
+    # -- breakage -----------------------------------------------------------------------
+    def enable_breakage(self, seed: int = 0, energy_partition: str = "compliance",
+                        min_fragment_fraction: float = 0.05, fines: str = "absorb",
+                        probe: bool = False, inherit_damage: float = 0.0) -> None:
+        """Switch the breakage model on (spec §4) for bodies added with ``breakable=True``.
+
+        ``seed`` seeds the strength and fragment streams; ``energy_partition`` is
+        ``"compliance"`` (a contact's loading work shared by compliance) or ``"full"`` (all of it
+        to each body); fragments smaller than ``min_fragment_fraction`` × the block's size are
+        not made (``fines = "absorb"``: merged into neighbours, ``"book"``: volume recorded in
+        the event); ``probe`` records E_cum and P but never breaks; fragments start with
+        ``inherit_damage`` × the parent's E_cum. A bad value raises ValueError naming it."""
+        self._sim.enable_breakage(int(seed), energy_partition, float(min_fragment_fraction), fines,
+                                  bool(probe), float(inherit_damage))
+
+    def breakage_events(self) -> list[dict]:
+        """One dict per breakage: time, parent_id, parent_size, e_cum, t10, contact_point,
+        fragment_ids, fragment_sizes, fines_volume."""
+        return self._sim.breakage_events()
+
+    def breakage_state(self) -> dict:
+        """Per body in ``body_ids`` order: ``e_cum`` (J/kg), ``probability`` P(E_cum),
+        ``strength`` U and ``generation`` (NaN / -1 for bodies the model does not follow)."""
+        return self._sim.breakage_state()
+
+    def e_cum_history(self) -> tuple[np.ndarray, np.ndarray]:
+        """(times s, E_cum J/kg) of the tracked body (then its largest fragment)."""
+        return self._sim.e_cum_history()
+
+    def track_breakage(self, body_id: int) -> None:
+        """Record E_cum(t) of ``body_id`` (see :meth:`e_cum_history`)."""
+        self._sim.track_breakage(int(body_id))
+
     # -- output -------------------------------------------------------------------------
     def write_vtk(self, path: str | os.PathLike) -> list[Path]:
         """Write the bodies (polyhedra with id and velocity) to ``path`` (.vtu) and the contacts

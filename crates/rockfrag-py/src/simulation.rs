@@ -253,6 +253,32 @@ impl PySimulation {
         d.set_item("integration", t.integration)?;
         Ok(d)
     }
+
+    /// Switch the breakage model on (spec §4); see `rockfrag.Simulation.enable_breakage`.
+    #[pyo3(signature = (seed = 0, energy_partition = "compliance", min_fragment_fraction = 0.05, fines = "absorb", probe = false, inherit_damage = 0.0))]
+    fn enable_breakage(&mut self, seed: u64, energy_partition: &str, min_fragment_fraction: f64, fines: &str, probe: bool, inherit_damage: f64) -> PyResult<()> {
+        crate::breakage::enable_breakage(&mut self.sim, seed, energy_partition, min_fragment_fraction, fines, probe, inherit_damage)
+    }
+
+    /// One dict per breakage so far.
+    fn breakage_events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyList>> {
+        crate::breakage::events(py, &self.sim)
+    }
+
+    /// E_cum, P(E_cum), strength and generation of every body, in `body_ids` order.
+    fn breakage_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        crate::breakage::state(py, &self.sim)
+    }
+
+    /// (times, E_cum) of the tracked block, then of its largest fragment.
+    fn e_cum_history<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+        crate::breakage::history(py, &self.sim)
+    }
+
+    /// Record E_cum(t) of body `id`.
+    fn track_breakage(&mut self, id: u64) -> PyResult<()> {
+        crate::breakage::track(&mut self.sim, id)
+    }
 }
 
 /// Add `Simulation` to `rockfrag._core`.
