@@ -1,22 +1,24 @@
 //! Sutherland–Hodgman clipping of a small convex polygon by half-spaces, in fixed-size stack
-//! buffers (no allocation in the narrow phase). Hand-written: parry's clipping works on its
-//! own polygon types with heap vectors.
+//! buffers (no allocation in the narrow phase): two buffers, each clip reads one and writes the
+//! other, so no points are copied. Hand-written: parry's clipping works on its own polygon
+//! types with heap vectors.
 use crate::math::Vec3;
 
 /// Largest polygon handled; larger inputs are reported as `None` by the caller's fallback.
 pub const MAX_POLYGON: usize = 64;
 
 /// A polygon of at most [`MAX_POLYGON`] points on the stack.
-#[derive(Clone, Copy)]
 pub struct Polygon {
-    points: [Vec3; MAX_POLYGON],
+    /// The points are `buffers[current][..len]`; the other buffer receives the next clip.
+    buffers: [[Vec3; MAX_POLYGON]; 2],
+    current: usize,
     len: usize,
 }
 
 impl Polygon {
     /// An empty polygon.
     pub fn new() -> Self {
-        Polygon { points: [Vec3::ZERO; MAX_POLYGON], len: 0 }
+        Polygon { buffers: [[Vec3::ZERO; MAX_POLYGON]; 2], current: 0, len: 0 }
     }
 
     /// Append a point; false if full.
@@ -24,31 +26,41 @@ impl Polygon {
         if self.len == MAX_POLYGON {
             return false;
         }
-        self.points[self.len] = p;
+        self.buffers[self.current][self.len] = p;
         self.len += 1;
         true
     }
 
     /// The points.
     pub fn points(&self) -> &[Vec3] {
-        &self.points[..self.len]
+        &self.buffers[self.current][..self.len]
     }
 
     /// Keep the part with `normal · x ≤ offset`; false if the result would overflow.
     pub fn clip(&mut self, normal: Vec3, offset: f64) -> bool {
-        let input = *self;
-        self.len = 0;
-        let pts = input.points();
+        let [first, second] = &mut self.buffers;
+        let (pts, out) = if self.current == 0 { (&first[..self.len], second) } else { (&second[..self.len], first) };
+        let mut len = 0;
+        let mut push = |p: Vec3| {
+            if len == MAX_POLYGON {
+                return false;
+            }
+            out[len] = p;
+            len += 1;
+            true
+        };
         for (k, &p) in pts.iter().enumerate() {
             let q = pts[(k + 1) % pts.len()];
             let (dp, dq) = (normal.dot(p) - offset, normal.dot(q) - offset);
-            if dp <= 0.0 && !self.push(p) {
+            if dp <= 0.0 && !push(p) {
                 return false;
             }
-            if (dp < 0.0) != (dq < 0.0) && dp != dq && (dp > 0.0 || dq > 0.0) && !self.push(p + (q - p) * (dp / (dp - dq))) {
+            if (dp < 0.0) != (dq < 0.0) && dp != dq && (dp > 0.0 || dq > 0.0) && !push(p + (q - p) * (dp / (dp - dq))) {
                 return false;
             }
         }
+        self.current = 1 - self.current;
+        self.len = len;
         true
     }
 }
@@ -73,5 +85,8 @@ mod tests {
         let xs: Vec<f64> = poly.points().iter().map(|p| p.x).collect();
         assert_eq!(poly.points().len(), 4);
         assert!(xs.iter().all(|&x| x <= 0.25 + 1e-15) && xs.iter().filter(|&&x| x == 0.25).count() == 2);
+        // A second clip reads the other buffer: the corner y > 0.75 is cut off.
+        assert!(poly.clip(Vec3::new(-1.0, 1.0, 0.0), 0.75));
+        assert_eq!(poly.points(), [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.25, 0.0, 0.0), Vec3::new(0.25, 1.0, 0.0), Vec3::new(0.0, 0.75, 0.0)]);
     }
 }

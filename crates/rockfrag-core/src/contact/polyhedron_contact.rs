@@ -23,8 +23,29 @@ use super::clip::Polygon;
 use super::plane_contact::SMOOTH_MAX_EXPONENT;
 use super::narrow_phase::{ContactGeometry, PairCache, Placed};
 use crate::math::{Pose3, Vec3};
-use parry3d_f64::query::contact::contact_support_map_support_map_with_params;
-use parry3d_f64::query::gjk::{GJKResult, VoronoiSimplex};
+use super::shape::ContactShape;
+use parry3d_f64::query::epa::EPA;
+use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
+use std::cell::RefCell;
+
+thread_local! {
+    /// One EPA per thread, reused: its polytope buffers are allocated once, not per contact.
+    static EPA_BUFFERS: RefCell<EPA> = RefCell::new(EPA::new());
+}
+
+/// parry's `contact_support_map_support_map_with_params` with the EPA of this thread: GJK from
+/// `dir` (b in a's frame, `pos12`), EPA if the shapes overlap.
+fn gjk_epa(pos12: &Pose3, a: &ContactShape, b: &ContactShape, simplex: &mut VoronoiSimplex, dir: Vec3) -> GJKResult {
+    simplex.reset(CsoPoint::from_shapes(pos12, a, b, dir));
+    let result = gjk::closest_points(pos12, a, b, 0.0, true, simplex);
+    if result != GJKResult::Intersection {
+        return result;
+    }
+    match EPA_BUFFERS.with_borrow_mut(|epa| epa.closest_points(pos12, a, b, simplex)) {
+        Some((p1, p2, n)) => GJKResult::ClosestPoints(p1, p2, n),
+        None => GJKResult::NoIntersection(Vec3::X),
+    }
+}
 
 /// Gap between the support intervals of a and b along the world axis `n` (> 0: separated).
 fn gap_along(a: Placed, b: Placed, n: Vec3) -> f64 {
@@ -46,9 +67,9 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
     let pose_a = Pose3::from_parts(a.position, a.orientation);
     let pose_b = Pose3::from_parts(b.position, b.orientation);
     let pos12 = pose_a.inv_mul(&pose_b);
-    let init = (cache.axis != Vec3::ZERO).then(|| a.orientation.inverse() * cache.axis);
+    let dir = if cache.axis != Vec3::ZERO { a.orientation.inverse() * cache.axis } else { pos12.translation.try_normalize().unwrap_or(Vec3::X) };
     let mut simplex = VoronoiSimplex::new();
-    match contact_support_map_support_map_with_params(&pos12, &a.shape.hull, &b.shape.hull, 0.0, &mut simplex, init) {
+    match gjk_epa(&pos12, a.shape, b.shape, &mut simplex, dir) {
         GJKResult::ClosestPoints(p1, p2, n1) => {
             let normal = a.orientation * n1;
             let overlap = -(p2 - p1).dot(n1);

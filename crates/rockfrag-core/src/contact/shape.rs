@@ -1,8 +1,49 @@
 //! A body's convex shape prepared for the narrow phase: flat arrays in the body frame
-//! (centroid at the origin, principal axes), plus the parry hull used by GJK/EPA.
+//! (centroid at the origin, principal axes). The support function (max over vertices of v·d)
+//! and the most aligned face (max over face normals of n·d) are [`Scan`]s: coordinates stored
+//! as three separate arrays (x, y, z) scanned in four independent lanes with selects instead
+//! of branches, which the compiler vectorises. The support function is also the
+//! [`SupportMap`] that parry's GJK/EPA call (faster than parry's own hull, which scans an
+//! array of points with a branch per point).
 use crate::geometry::ConvexPolyhedron;
 use crate::math::Vec3;
-use parry3d_f64::shape::ConvexPolyhedron as ParryHull;
+use parry3d_f64::shape::SupportMap;
+
+/// Lanes of a [`Scan`].
+const LANES: usize = 4;
+
+/// A set of vectors stored for the scan "which one maximises v · d".
+#[derive(Clone, Debug)]
+struct Scan {
+    /// x, y and z coordinates, each padded to a multiple of [`LANES`] by repeating vector 0
+    /// (lane 0 holds vector 0 itself, so a repeat never changes the winner's index).
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    zs: Vec<f64>,
+}
+
+impl Scan {
+    fn new(vectors: &[Vec3]) -> Scan {
+        let padded = vectors.len().div_ceil(LANES) * LANES;
+        let coordinate = |k: usize| (0..padded).map(|i| vectors[if i < vectors.len() { i } else { 0 }][k]).collect();
+        Scan { xs: coordinate(0), ys: coordinate(1), zs: coordinate(2) }
+    }
+
+    /// The index maximising v · d (the lowest index among equal maxima) and v · d.
+    fn argmax(&self, d: Vec3) -> (usize, f64) {
+        let mut best = [f64::NEG_INFINITY; LANES];
+        let mut index = [0usize; LANES];
+        for ((x, y), (z, base)) in self.xs.chunks_exact(LANES).zip(self.ys.chunks_exact(LANES)).zip(self.zs.chunks_exact(LANES).zip((0..).step_by(LANES))) {
+            for l in 0..LANES {
+                let dot = x[l] * d.x + y[l] * d.y + z[l] * d.z;
+                let better = dot > best[l];
+                best[l] = if better { dot } else { best[l] };
+                index[l] = if better { base + l } else { index[l] };
+            }
+        }
+        (1..LANES).fold((index[0], best[0]), |(i, b), l| if best[l] > b || best[l] == b && index[l] < i { (index[l], best[l]) } else { (i, b) })
+    }
+}
 
 /// Contact data of one shape, body frame.
 #[derive(Clone, Debug)]
@@ -19,12 +60,12 @@ pub struct ContactShape {
     pub face_vertices: Vec<usize>,
     /// Largest distance of a vertex from the origin (the centroid).
     pub bounding_radius: f64,
-    /// The same hull for parry's GJK/EPA.
-    pub hull: ParryHull,
+    vertex_scan: Scan,
+    face_scan: Scan,
 }
 
 impl ContactShape {
-    /// From a polyhedron given in its body frame. `None` if parry cannot hull the vertices.
+    /// From a polyhedron given in its body frame. `None` with fewer than 4 vertices.
     pub fn new(shape: &ConvexPolyhedron) -> Option<Self> {
         let mut face_starts = vec![0];
         let mut face_vertices = Vec::new();
@@ -33,10 +74,15 @@ impl ContactShape {
             face_starts.push(face_vertices.len());
         }
         let vertices = shape.vertices().to_vec();
+        if vertices.len() < 4 {
+            return None;
+        }
         let bounding_radius = vertices.iter().map(|v| v.length()).fold(0.0, f64::max);
+        let face_normals = shape.face_normals().to_vec();
         Some(ContactShape {
-            hull: ParryHull::from_convex_hull(&vertices)?,
-            face_normals: shape.face_normals().to_vec(),
+            vertex_scan: Scan::new(&vertices),
+            face_scan: Scan::new(&face_normals),
+            face_normals,
             face_offsets: shape.face_offsets().to_vec(),
             face_starts,
             face_vertices,
@@ -52,15 +98,24 @@ impl ContactShape {
 
     /// max over vertices of v · d (body frame).
     pub fn support(&self, d: Vec3) -> f64 {
-        self.vertices.iter().fold(f64::NEG_INFINITY, |m, v| m.max(v.dot(d)))
+        self.vertex_scan.argmax(d).1
     }
 
-    /// The face whose normal is most aligned with `d` (body frame), with its alignment n·d.
+    /// The vertex index maximising v · d (the lowest index among equal maxima) and v · d.
+    pub fn support_vertex(&self, d: Vec3) -> (usize, f64) {
+        self.vertex_scan.argmax(d)
+    }
+
+    /// The face whose normal is most aligned with `d` (body frame; the lowest index among
+    /// equal alignments), with its alignment n·d.
     pub fn most_aligned_face(&self, d: Vec3) -> (usize, f64) {
-        self.face_normals.iter().enumerate().fold((0, f64::NEG_INFINITY), |best, (f, n)| {
-            let a = n.dot(d);
-            if a > best.1 { (f, a) } else { best }
-        })
+        self.face_scan.argmax(d)
+    }
+}
+
+impl SupportMap for ContactShape {
+    fn local_support_point(&self, dir: Vec3) -> Vec3 {
+        self.vertices[self.support_vertex(dir).0]
     }
 }
 
@@ -69,4 +124,32 @@ impl ContactShape {
 pub fn cuboid(a: f64, b: f64, c: f64) -> ConvexPolyhedron {
     let pts: Vec<Vec3> = (0..8).map(|i| Vec3::new(a * ((i & 1) as f64 - 0.5), b * (((i >> 1) & 1) as f64 - 0.5), c * (((i >> 2) & 1) as f64 - 0.5))).collect();
     ConvexPolyhedron::from_points(&pts).expect("box")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn support_and_aligned_face_are_the_first_of_largest_projection() {
+        let prism = [(0.0, 0.0), (1.0, 0.0), (0.3, 0.8)].iter().flat_map(|&(x, y)| [Vec3::new(x, y, 0.0), Vec3::new(x, y, 2.0)]).collect::<Vec<_>>();
+        let shapes = [cuboid(1.0, 2.0, 3.0), ConvexPolyhedron::from_points(&prism).unwrap()];
+        let mut state = 7u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for k in 0..1000 {
+            // The prism's 6 vertices leave padding lanes; axis directions make vertices tie.
+            let shape = ContactShape::new(&shapes[k % 2]).unwrap();
+            let d = if k % 5 < 2 { [Vec3::X, -Vec3::Y, Vec3::Z, -Vec3::X, -Vec3::Z][(k / 5) % 5] } else { Vec3::new(next(), next(), next()) };
+            let dots: Vec<f64> = shape.vertices.iter().map(|v| v.dot(d)).collect();
+            let max = dots.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let first = dots.iter().position(|&x| x == max).unwrap();
+            assert_eq!(shape.support_vertex(d), (first, max), "direction {d:?}");
+            let alignments: Vec<f64> = shape.face_normals.iter().map(|n| n.dot(d)).collect();
+            let best = alignments.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(shape.most_aligned_face(d), (alignments.iter().position(|&x| x == best).unwrap(), best), "direction {d:?}");
+        }
+    }
 }

@@ -69,6 +69,8 @@ pub struct World {
     pub(super) index_pairs: Vec<(usize, usize)>,
     pub(super) inflated: Vec<f64>,
     pub(super) scratch: Vec<f64>,
+    /// Per body, how far its points can move over the step being evaluated (m).
+    pub(super) reach: Vec<f64>,
     pub(super) sweep: SweepAndPrune,
     pub(super) narrow: Box<dyn NarrowPhase>,
     pub(super) time_step: TimeStep,
@@ -121,6 +123,7 @@ impl World {
             index_pairs: Vec::new(),
             inflated: Vec::new(),
             scratch: Vec::new(),
+            reach: Vec::new(),
             sweep: SweepAndPrune::default(),
             narrow: Box::new(ClipNarrowPhase),
             time_step: TimeStep::default(),

@@ -40,17 +40,18 @@ fn reach_of_motion(b: &Bodies, i: usize, dt: f64) -> f64 {
     (b.velocities[i].length() + b.angular_velocities[i].length() * b.radii[i]) * dt
 }
 
-fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, dt: f64) {
-    let clearance = p.cache.clearance - reach_of_motion(b, p.ia, dt) - reach_of_motion(b, p.ib, dt);
+/// Narrow phase of a body pair; `reach[i]` is [`reach_of_motion`] of body i.
+fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, reach: &[f64]) {
+    let clearance = p.cache.clearance - reach[p.ia] - reach[p.ib];
     if clearance > 0.0 {
         p.cache.clearance = clearance;
         p.geometry = None;
         return;
     }
-    let reach = b.radii[p.ia] + b.radii[p.ib];
+    let radii = b.radii[p.ia] + b.radii[p.ib];
     let distance = (b.positions[p.ia] - b.positions[p.ib]).length();
-    p.geometry = if distance > reach {
-        p.cache.clearance = distance - reach;
+    p.geometry = if distance > radii {
+        p.cache.clearance = distance - radii;
         None
     } else {
         narrow.polyhedra(placed(b, p.ia), placed(b, p.ib), &mut p.cache)
@@ -113,9 +114,12 @@ impl World {
         let t0 = Instant::now();
         let b = &self.bodies;
         let narrow = &*self.narrow;
+        self.reach.resize(b.len(), 0.0);
+        each_mut(&mut self.reach, |i, r| *r = reach_of_motion(b, i, dt));
+        let reach = &self.reach;
         each_mut(&mut self.pairs, |_, p| {
             if active(b, p) {
-                narrow_body_pair(b, narrow, p, dt);
+                narrow_body_pair(b, narrow, p, reach);
             }
         });
         let walls = &self.walls;
