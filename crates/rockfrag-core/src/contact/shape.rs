@@ -1,7 +1,7 @@
 //! A body's convex shape prepared for the narrow phase: flat arrays in the body frame
 //! (centroid at the origin, principal axes). The support function (max over vertices of v·d)
 //! and the most aligned face (max over face normals of n·d) are [`Scan`]s: coordinates stored
-//! as three separate arrays (x, y, z) scanned in four independent lanes with selects instead
+//! in blocks of four vectors' x, y and z, scanned in four independent lanes with selects instead
 //! of branches, which the compiler vectorises. The support function is also the
 //! [`SupportMap`] that parry's GJK/EPA call (faster than parry's own hull, which scans an
 //! array of points with a branch per point).
@@ -12,33 +12,33 @@ use parry3d_f64::shape::SupportMap;
 /// Lanes of a [`Scan`].
 const LANES: usize = 4;
 
-/// A set of vectors stored for the scan "which one maximises v · d".
+/// A set of vectors stored for the scan "which one maximises v · d": blocks of [`LANES`]
+/// vectors, each block their x, then y, then z coordinates (one contiguous array, read front to
+/// back), the last block padded by repeating vector 0 (lane 0 holds vector 0 itself, so a
+/// repeat never changes the winner's index).
 #[derive(Clone, Debug)]
 struct Scan {
-    /// x, y and z coordinates, each padded to a multiple of [`LANES`] by repeating vector 0
-    /// (lane 0 holds vector 0 itself, so a repeat never changes the winner's index).
-    xs: Vec<f64>,
-    ys: Vec<f64>,
-    zs: Vec<f64>,
+    blocks: Vec<[[f64; LANES]; 3]>,
 }
 
 impl Scan {
     fn new(vectors: &[Vec3]) -> Scan {
-        let padded = vectors.len().div_ceil(LANES) * LANES;
-        let coordinate = |k: usize| (0..padded).map(|i| vectors[if i < vectors.len() { i } else { 0 }][k]).collect();
-        Scan { xs: coordinate(0), ys: coordinate(1), zs: coordinate(2) }
+        let blocks = (0..vectors.len().div_ceil(LANES))
+            .map(|k| std::array::from_fn(|c| std::array::from_fn(|l| vectors.get(k * LANES + l).unwrap_or(&vectors[0])[c])))
+            .collect();
+        Scan { blocks }
     }
 
     /// The index maximising v · d (the lowest index among equal maxima) and v · d.
     fn argmax(&self, d: Vec3) -> (usize, f64) {
         let mut best = [f64::NEG_INFINITY; LANES];
         let mut index = [0usize; LANES];
-        for ((x, y), (z, base)) in self.xs.chunks_exact(LANES).zip(self.ys.chunks_exact(LANES)).zip(self.zs.chunks_exact(LANES).zip((0..).step_by(LANES))) {
+        for (k, [x, y, z]) in self.blocks.iter().enumerate() {
             for l in 0..LANES {
                 let dot = x[l] * d.x + y[l] * d.y + z[l] * d.z;
                 let better = dot > best[l];
                 best[l] = if better { dot } else { best[l] };
-                index[l] = if better { base + l } else { index[l] };
+                index[l] = if better { k * LANES + l } else { index[l] };
             }
         }
         (1..LANES).fold((index[0], best[0]), |(i, b), l| if best[l] > b || best[l] == b && index[l] < i { (index[l], best[l]) } else { (i, b) })
