@@ -9,7 +9,8 @@ highest bed point, moving down at v = sqrt(2 g h) = 14.007 m/s (h = 10 m). Fixed
 with stiffness_scale f_s = 0.1 (K_p = f_s E L; the engine refuses a dt above its stability
 bound), no breakage. Only the impact run is timed. Prints the bodies, steps, wall time,
 particle-steps/s and the time per step split by phase; the last line is one JSON object.
-Wall-clock figures on a shared 2-core machine are noisy.
+Wall-clock figures on a shared 2-core machine are noisy: the load average is printed, and the
+process CPU time next to the wall time (with one thread it is the uncontended wall time).
 """
 from __future__ import annotations
 
@@ -58,6 +59,14 @@ def _deposit_progress(state: dict) -> None:
               file=sys.stderr, flush=True)
 
 
+def _loadavg() -> str:
+    """The 1, 5 and 15 minute load averages (/proc/loadavg; the machine is shared)."""
+    try:
+        return " ".join(Path("/proc/loadavg").read_text().split()[:3])
+    except OSError:
+        return "unknown"
+
+
 def main(argv=None) -> int:
     args = _parse(argv)
     os.environ["RAYON_NUM_THREADS"] = str(args.threads)  # before the engine's thread pool starts
@@ -81,9 +90,9 @@ def main(argv=None) -> int:
     bodies = len(sim.body_ids)
     steps = int(round(args.duration / sim.dt))
     before = sim.timings()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     sim.step(steps)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     after = sim.timings()
     phases = {k: (after[k] - before[k]) / steps for k in after if k != "steps"}
     rate = bodies * steps / wall
@@ -93,15 +102,17 @@ def main(argv=None) -> int:
           f"({'cached' if bed_s < 5 else 'deposited'} in {bed_s:.1f} s)")
     print(f"bodies {bodies}, steps {steps} (dt {sim.dt:g} s, {args.duration:g} s simulated), threads {args.threads}, "
           f"sleeping {'off' if args.no_sleep else 'on'}")
-    print(f"wall {wall:.2f} s, {rate:.3e} particle-steps/s, {1e6 * wall / steps:.1f} us/step")
+    print(f"wall {wall:.2f} s (CPU {cpu:.2f} s, all threads), {rate:.3e} particle-steps/s, {1e6 * wall / steps:.1f} us/step")
+    print(f"awake at the end: {int(np.count_nonzero(~sim.asleep))} of {bodies} bodies; load average {_loadavg()}")
     print("per step: " + ", ".join(f"{k} {1e6 * v:.1f} us" for k, v in phases.items()))
     print(f"block at z = {block_z:.4f} m, vz = {block_vz:.3f} m/s; contacts {len(sim.contacts()['overlaps'])}; "
           f"energy total {e['total']:.6e} J")
-    print(json.dumps({"bodies": bodies, "steps": steps, "threads": args.threads, "wall_s": wall,
+    print(json.dumps({"bodies": bodies, "steps": steps, "threads": args.threads, "wall_s": wall, "cpu_s": cpu,
                       "particle_steps_per_s": rate, "dt": sim.dt, "duration": args.duration,
                       "stiffness_scale": args.stiffness_scale, "sleep": not args.no_sleep,
                       "phase_us_per_step": {k: 1e6 * v for k, v in phases.items()},
-                      "block_z_end": float(block_z), "block_vz_end": float(block_vz)}))
+                      "block_z_end": float(block_z), "block_vz_end": float(block_vz),
+                      "awake_end": int(np.count_nonzero(~sim.asleep)), "loadavg": _loadavg()}))
     return 0
 
 

@@ -80,6 +80,17 @@ def test_a_resting_cube_carries_its_weight_through_the_floor_contacts():
     assert abs(total / n) == pytest.approx(weight, rel=0.01)
 
 
+@pytest.mark.parametrize("sleep", [True, False])
+def test_a_body_at_rest_falls_asleep_and_a_moving_one_does_not(sleep):
+    sim = rockfrag.Simulation(gravity=(0.0, 0.0, 0.0), dt=1e-4)
+    sim.sleep = sleep
+    sim.add_body(CUBE, frictionless_ore(), position=(0.0, 0.0, 0.0))
+    sim.add_body(CUBE, frictionless_ore(), position=(5.0, 0.0, 0.0), velocity=(1.0, 0.0, 0.0))
+    assert sim.asleep.dtype == bool and sim.asleep.tolist() == [False, False]
+    sim.run(0.05)  # the engine's rule: below 1 mm/s for 20 ms
+    assert sim.asleep.tolist() == [sleep, False]
+
+
 def test_bad_inputs_raise_value_errors_that_name_them():
     sim = rockfrag.Simulation()
     ore = rockfrag.Material.ore()

@@ -170,6 +170,11 @@ class Simulation:
         """Sizes (N,), volume-equivalent diameters, m."""
         return self._sim.sizes
 
+    @property
+    def asleep(self) -> np.ndarray:
+        """Whether each body is asleep (N,) bool (see ``sleep``)."""
+        return self._sim.asleep
+
     def energy(self) -> dict:
         """Energy balance, J: kinetic_translational, kinetic_rotational, potential, elastic,
         dissipated_normal, dissipated_friction and their sum ``total`` (constant in time)."""

@@ -182,6 +182,12 @@ impl PySimulation {
         self.sim.world.sizes().to_pyarray(py)
     }
 
+    /// Whether each body is asleep (not integrated until an impact wakes it).
+    #[getter]
+    fn asleep<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.sim.world.asleep_flags().to_pyarray(py)
+    }
+
     /// The energy balance (J): kinetic_translational, kinetic_rotational, potential, elastic,
     /// dissipated_normal, dissipated_friction, total.
     fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
