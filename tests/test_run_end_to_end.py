@@ -15,7 +15,7 @@ from rockfrag.results import CONTACT_COLUMNS, FRAGMENT_COLUMNS, TIMESERIES_COLUM
 
 DATA = Path(__file__).parent / "data"
 OUTCOME_KEYS = {"broke", "t_imp", "t_frac", "e_cum_final", "e_cum_peak", "p_run", "n_fragments", "end_reason",
-                "block_size", "bed_particle_size", "drop_height", "impact_velocity", "size_measure"}
+                "fines_mass", "block_size", "bed_particle_size", "drop_height", "impact_velocity", "size_measure"}
 
 
 @pytest.fixture(scope="module")
@@ -73,15 +73,38 @@ def test_outcome_is_consistent_with_events_and_tables(first):
     else:
         assert o["t_frac"] is None and (fragments["generation"] == 0).all() and o["end_reason"] != "broke"
     block_mass = rockfrag.Material.ore().density * math.pi * 0.3**3 / 6
-    assert fragments["mass"].sum() == pytest.approx(block_mass, rel=1e-9)
+    assert fragments["mass"].sum() + o["fines_mass"] == pytest.approx(block_mass, rel=1e-9)
     ts = pd.read_parquet(out / "timeseries.parquet")
     assert o["e_cum_final"] == ts["block_e_cum"].iloc[-1] and o["e_cum_peak"] == ts["block_e_cum"].max()
-    assert o["p_run"] == pytest.approx(breakage.breakage_probability(o["e_cum_final"], 0.3))
-    assert o["impact_velocity"] == pytest.approx(math.sqrt(2 * 9.81 * 2.0))
-    assert o["t_imp"] is not None and 0 < o["t_imp"] < 0.15   # 3 mm gap at 6.3 m/s, then the bed
+    e_block = events[0]["e_cum"] if events else o["e_cum_final"]
+    assert o["p_run"] == pytest.approx(breakage.breakage_probability(e_block, 0.3))
+    assert o["e_cum_final"] > 0      # the block took loading work from the bed
+    assert o["impact_velocity"] == pytest.approx(math.sqrt(2 * 9.81 * 10.0))
+    assert o["t_imp"] is not None and 0 < o["t_imp"] < 0.15   # 3 mm gap at 14 m/s, then the bed
     # the block was moving down at sqrt(2 g h) at t = 0: its kinetic energy is the first row's
-    assert ts["kinetic"].iloc[0] == pytest.approx(0.5 * block_mass * 2 * 9.81 * 2.0, rel=1e-9)
+    assert ts["kinetic"].iloc[0] == pytest.approx(0.5 * block_mass * 2 * 9.81 * 10.0, rel=1e-9)
     assert math.isfinite(r["energy"]["relative_drift"])
+
+
+def test_the_tiny_run_breaks_into_fragments_of_the_block(first):
+    # seed 3 breaks (its strength is below P(E_cum)): fragments are the block's children
+    result, out = first
+    fragments = pd.read_parquet(out / "fragments.parquet")
+    event = result.result["breakage_events"][0]
+    assert result.broke and len(fragments) > 1 and result.end_reason == "broke"
+    assert event["parent_id"] == fragments["parent_id"].iloc[0] and (fragments["generation"] >= 1).all()
+    assert sorted(fragments["body_id"]) == sorted(event["fragment_ids"]) or len(result.result["breakage_events"]) > 1
+    assert result.p_run == pytest.approx(breakage.breakage_probability(event["e_cum"], 0.3))
+    assert (fragments["size"] >= 0.3 * 0.3 * (1 - 1e-9)).all()   # min_fragment_fraction = 0.3
+
+
+def test_probe_mode_records_energy_and_never_breaks(cache):
+    scenario = rockfrag.load_scenario(DATA / "run_tiny.toml").replace({"breakage.probe": True})
+    result = rockfrag.run(scenario, progress=False, cache_dir=cache)
+    o = result.outcome
+    assert not result.broke and o["n_fragments"] == 1 and result.result["breakage_events"] == []
+    assert o["e_cum_final"] > 0 and o["p_run"] == pytest.approx(breakage.breakage_probability(o["e_cum_final"], 0.3))
+    assert o["end_reason"] in {"at_rest", "rebounded", "max_time"}
 
 
 def test_same_seed_gives_identical_files(first, tmp_path, cache):

@@ -183,11 +183,12 @@ def run(scenario: Scenario, out: str | os.PathLike | None = None, seed: int | No
                      time_step_safety=scenario["solver.time_step_safety"])
     rock = rock_material(scenario)
     size = scenario["block.size"]
-    sim.add_bed(bed, rock, wall_height=bed.height + 3.0 * size)
+    sim.add_bed(bed, rock, wall_height=bed.height + 3.0 * size, breakable=scenario["breakage.bed_breakable"])
     shape, orientation, position = _place_block(scenario, bed)
     v_imp = math.sqrt(2.0 * scenario["drop.gravity"] * scenario["drop.height"])
     block_id = sim.add_body(shape, rock, position, orientation, velocity=(0.0, 0.0, -v_imp),
-                            breakable=scenario["breakage.enabled"])
+                            breakable=True)
+    _enable_breakage(sim, scenario, int(block_id))
     directory = Path(out) if out is not None else None
     if directory is not None:
         directory.mkdir(parents=True, exist_ok=True)
@@ -200,6 +201,19 @@ def run(scenario: Scenario, out: str | os.PathLike | None = None, seed: int | No
         write_parquet(directory / "timeseries.parquet", timeseries)
         write_json(directory / "result.json", result)
     return RunResult(result, fragments, timeseries, directory)
+
+
+def _enable_breakage(sim: Simulation, scenario: Scenario, block_id: int) -> None:
+    """The breakage model of spec §4 with the scenario's settings, following the block's E_cum.
+
+    With ``breakage.enabled = false`` the model runs in probe mode (E_cum and P recorded, nothing
+    breaks), so every run reports its E_cum and P_run."""
+    sim.enable_breakage(seed=derive_seed("breakage", scenario.seed),
+                        energy_partition=scenario["breakage.energy_partition"],
+                        min_fragment_fraction=scenario["breakage.min_fragment_fraction"],
+                        fines=scenario["breakage.fines"],
+                        probe=scenario["breakage.probe"] or not scenario["breakage.enabled"])
+    sim.track_breakage(block_id)
 
 
 def _engine_threads(threads: int) -> None:
@@ -241,14 +255,30 @@ class _Observer:
         self.next_vtk = 0.0
         self.next_contacts = 0.0
         self.contact_files = 0
+        self.family = [block_id]
+        self.parents: dict[int, int] = {}
+        self.events: list[dict] = []
+        self.first_break: float | None = None
 
     def _index(self, ids) -> np.ndarray:
         order = {int(b): i for i, b in enumerate(self.sim.body_ids)}
         return np.array([order[int(b)] for b in ids], dtype=np.int64)
 
     def block_family(self) -> list[int]:
-        """Ids of the bodies that came from the block (the block itself while unbroken)."""
-        return [self.block_id]
+        """Ids of the bodies that came from the block (the block itself while unbroken): every
+        new breakage event of a family member replaces it by its fragments."""
+        events = self.sim.breakage_events()
+        for event in events[len(self.events):]:
+            parent = int(event["parent_id"])
+            if parent in self.family:
+                self.family.remove(parent)
+                children = [int(i) for i in event["fragment_ids"]]
+                self.family.extend(children)
+                self.parents.update({c: parent for c in children})
+                if self.first_break is None:
+                    self.first_break = float(event["time"])
+        self.events = events
+        return list(self.family)
 
     def simulate(self, progress: bool) -> None:
         s = self.scenario
@@ -259,9 +289,18 @@ class _Observer:
             bar = tqdm(total=max_time, desc="impact", unit="s", bar_format="{l_bar}{bar}| "
                        "{n:.4f}/{total:.4f} s simulated [{elapsed}<{remaining}]")
         self._sample()
+        next_sample = interval
         try:
             while self.sim.time < max_time - 0.5 * self.sim.dt:
-                self.sim.run(min(interval, max_time - self.sim.time))
+                if self.t_imp is None:
+                    # one step at a time until the block touches: t_imp to within one step
+                    self.sim.step(1)
+                    self.t_imp = self.sim.time if self._touching(self.sim.contacts()).any() else None
+                    if self.sim.time < next_sample - 0.5 * self.sim.dt:
+                        continue
+                else:
+                    self.sim.run(min(next_sample, max_time) - self.sim.time)
+                next_sample += interval
                 done = self._sample()
                 if bar is not None:
                     bar.update(self.sim.time - bar.n)
@@ -271,18 +310,21 @@ class _Observer:
             if bar is not None:
                 bar.close()
 
+    def _touching(self, contacts: dict) -> np.ndarray:
+        """Per contact: whether it touches a body of the block."""
+        pairs = contacts["pairs"]
+        return np.isin(pairs, self.block_family()).any(axis=1) if len(pairs) else np.zeros(0, bool)
+
     def _sample(self) -> bool:
         """Record one timeseries row and the snapshots due; True when the outcome is decided."""
         sim, s = self.sim, self.scenario
         contacts = sim.contacts()
         family = self.block_family()
-        touching = np.isin(contacts["pairs"], family).any(axis=1) if len(contacts["pairs"]) else np.zeros(0, bool)
-        if self.t_imp is None and touching.any():
-            self.t_imp = sim.time
+        touching = self._touching(contacts)
         energy = sim.energy()
-        e_cum = self.block_e_cum()
+        e_cum, size = self.block_e_cum(family)
         self.rows.append({"time": sim.time, "block_e_cum": e_cum,
-                          "block_p": float(_breakage.breakage_probability(e_cum, self.block_size(), self.params)),
+                          "block_p": self._probability(e_cum, size),
                           "kinetic": energy["kinetic_translational"] + energy["kinetic_rotational"],
                           "potential": energy["potential"], "elastic": energy["elastic"],
                           "dissipated_normal": energy["dissipated_normal"],
@@ -297,10 +339,19 @@ class _Observer:
             self.next_contacts += s["output.contacts_interval"]
         return self._decided(family, touching, contacts)
 
+    def _probability(self, e_cum: float, size: float) -> float:
+        """P(E_cum) of a body of ``size`` (0 for a material without breakage constants)."""
+        if self.params is None:
+            return 0.0
+        return float(_breakage.breakage_probability(e_cum, size, self.params))
+
     def _decided(self, family, touching, contacts) -> bool:
         if self.t_imp is None:
             return False
         s = self.scenario
+        if self.first_break is not None and self.sim.time >= self.first_break + s["breakage.after_break"] - 0.5 * self.sim.dt:
+            self.end_reason = "broke"
+            return True
         index = self._index(family)
         sizes = self.sim.sizes[index]
         tracked = sizes >= s["solver.tracked_fraction"] * s["block.size"]
@@ -320,12 +371,12 @@ class _Observer:
             return True
         return False
 
-    def block_size(self) -> float:
-        return self.scenario["block.size"]
-
-    def block_e_cum(self) -> float:
-        """Cumulative specific energy of the block (or its largest fragment), J/kg."""
-        return 0.0
+    def block_e_cum(self, family: list[int]) -> tuple[float, float]:
+        """(E_cum J/kg, size m) of the block, or after breakage of its largest fragment."""
+        index = self._index(family)
+        largest = index[np.argmax(self.sim.sizes[index])]
+        e_cum = self.sim.breakage_state()["e_cum"][largest]
+        return (float(e_cum) if np.isfinite(e_cum) else 0.0), float(self.sim.sizes[largest])
 
     def _write_contacts(self, contacts: dict) -> None:
         pairs = np.asarray(contacts["pairs"], dtype=np.int64).reshape(-1, 2)
@@ -350,9 +401,10 @@ class _Observer:
         p, v = self.sim.positions[index], self.sim.velocities[index]
         mass = self.sim.masses[index]
         rho = rock_material(self.scenario).density
+        generation = np.maximum(self.sim.breakage_state()["generation"][index], 0)
         return pd.DataFrame({"body_id": np.asarray(family, dtype=np.int64),
-                             "generation": np.zeros(len(family), dtype=np.int64),
-                             "parent_id": np.full(len(family), -1, dtype=np.int64),
+                             "generation": generation.astype(np.int64),
+                             "parent_id": np.array([self.parents.get(b, -1) for b in family], dtype=np.int64),
                              "volume": mass / rho, "size": self.sim.sizes[index], "mass": mass,
                              "x": p[:, 0], "y": p[:, 1], "z": p[:, 2],
                              "vx": v[:, 0], "vy": v[:, 1], "vz": v[:, 2]}, columns=FRAGMENT_COLUMNS)
@@ -366,10 +418,16 @@ class _Observer:
         e_cum = [r["block_e_cum"] for r in self.rows]
         kinetic0 = self.energy_initial["kinetic_translational"] + self.energy_initial["kinetic_rotational"]
         scale = max(kinetic0, self.block_mass * s["drop.gravity"] * s["block.size"])
-        broke = False
-        outcome = {"broke": broke, "t_imp": self.t_imp, "t_frac": None,
+        family = self.block_family()
+        block_events = [e for e in self.events if int(e["parent_id"]) in self.parents or int(e["parent_id"]) == self.block_id]
+        broke = bool(block_events)
+        # P_run: the block's P at its breakage (the E_cum that broke it), else at the end
+        e_block = block_events[0]["e_cum"] if broke else e_cum[-1]
+        density = rock_material(s).density
+        outcome = {"broke": broke, "t_imp": self.t_imp, "t_frac": block_events[0]["time"] if broke else None,
                    "e_cum_final": e_cum[-1], "e_cum_peak": max(e_cum),
-                   "p_run": self.rows[-1]["block_p"], "n_fragments": len(self.block_family()),
+                   "p_run": self._probability(e_block, s["block.size"]), "n_fragments": len(family),
+                   "fines_mass": density * sum(e["fines_volume"] for e in block_events),
                    "end_reason": self.end_reason, "block_size": s["block.size"],
                    "bed_particle_size": s["bed.particle_size"], "drop_height": s["drop.height"],
                    "impact_velocity": v_imp, "size_measure": "volume_equivalent_diameter"}
@@ -380,7 +438,7 @@ class _Observer:
                   "total_initial": self.energy_initial["total"], "total_final": final["total"],
                   "relative_drift": (final["total"] - self.energy_initial["total"]) / scale}
         return {"schema_version": SCHEMA_VERSION, "rockfrag_version": __version__, "seed": s.seed,
-                "inputs": inputs, "outcome": outcome, "energy": energy, "breakage_events": [],
+                "inputs": inputs, "outcome": outcome, "energy": energy, "breakage_events": self.events,
                 "wall_s": wall_s, "status": "complete"}
 
 

@@ -15,6 +15,7 @@ engine steps. Units are SI. Example::
 """
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 from typing import Callable
@@ -95,23 +96,28 @@ class Simulation:
         self._sim.step(int(n))
 
     def run(self, duration: float, progress: Callable[[float], None] | None = None) -> int:
-        """Advance by ``duration`` seconds: round(duration / dt) steps; return the step count.
+        """Advance by ``duration`` seconds and return the number of steps taken.
 
-        ``progress(fraction)`` is called about 100 times along the way (Ctrl-C works between
-        calls into the engine).
+        The steps left are counted again from the current ``dt`` after every call into the
+        engine, so an automatic step that shrinks (small fragments after a breakage) still
+        covers ``duration``. ``progress(fraction)`` is called about 100 times along the way
+        (Ctrl-C works between calls into the engine).
         """
         if not duration >= 0.0:
             raise ValueError(f"duration = {duration} is not allowed: must be >= 0 s")
-        total = int(round(duration / self.dt))
-        chunk = max(1, -(-total // _PROGRESS_CHUNKS)) if progress is not None else max(total, 1)
+        start, end = self.time, self.time + duration
+        chunk = max(1, math.ceil(duration / self.dt / _PROGRESS_CHUNKS)) if progress is not None else None
         done = 0
-        while done < total:
-            n = min(chunk, total - done)
+        while True:
+            left = math.ceil((end - self.time) / self.dt - 1e-6)
+            if left <= 0:
+                break
+            n = left if chunk is None else min(chunk, left)
             self._sim.step(n)
             done += n
             if progress is not None:
-                progress(done / total)
-        return total
+                progress(min(1.0, (self.time - start) / duration))
+        return done
 
     # -- state --------------------------------------------------------------------------
     @property
