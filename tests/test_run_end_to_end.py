@@ -151,3 +151,16 @@ def test_cli_refuses_a_bad_scenario_with_exit_2_and_no_traceback(tmp_path):
     assert "Traceback" not in proc.stderr and not (tmp_path / "never").exists()
     check = _cli("check", str(bad))
     assert check.returncode == 2 and "block.size" in check.stderr
+
+
+def test_a_run_the_engine_cannot_finish_keeps_its_files_and_says_why(tmp_path, cache):
+    # dt = 1e-4 s is stable for the bed and block at f_s = 0.01 but not for the fragments
+    # of a breakage: the engine stops, the run writes what it recorded and the CLI exits 1.
+    scenario = tmp_path / "fixed_dt.toml"
+    scenario.write_text((DATA / "run_tiny.toml").read_text().replace("[solver]", "[solver]\ndt = 1e-4"))
+    proc = _cli("run", str(scenario), "--out", str(tmp_path / "failed"), "--quiet",
+                env={**__import__("os").environ, "ROCKFRAG_CACHE": str(cache)})
+    assert proc.returncode == 1 and "dt" in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+    r = json.loads((tmp_path / "failed" / "result.json").read_text())
+    assert r["status"] == "failed" and "engine stopped" in r["error"] and "solver.dt" in r["error"]
+    assert len(pd.read_parquet(tmp_path / "failed" / "timeseries.parquet")) > 0

@@ -36,7 +36,7 @@ def test_pool_sweep_runs_every_run_once(pool_sweep):
     index, out = pool_sweep
     runs = load_sweep_file(SWEEP).runs()
     assert list(index["run_id"]) == [r.run_id for r in runs] == _run_dirs(out)
-    assert list(index["drop.height"]) == [1.0] * 3 + [4.0] * 3
+    assert list(index["drop.height"]) == [2.0] * 3 + [10.0] * 3
     assert list(index["seed"]) == [r.seed for r in runs]
     assert (out / "sweep.json").exists()
     assert len(list((out / "beds").glob("bed-*.npz"))) == 3       # one bed per repeat, shared by both heights

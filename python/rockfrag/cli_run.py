@@ -38,8 +38,12 @@ def _run(args) -> int:
             scenario = scenario.replace({"run.seed": args.seed})
     except ConfigError as err:
         return print_problems(err)
-    from rockfrag.runner import run
-    result = run(scenario, out=args.out, progress=not args.quiet)
+    from rockfrag.runner import RunError, run
+    try:
+        result = run(scenario, out=args.out, progress=not args.quiet)
+    except RunError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 1
     o = result.outcome
     t_imp = "never" if o["t_imp"] is None else f"{o['t_imp']:.4g} s"
     t_frac = "" if o["t_frac"] is None else f", t_frac = {o['t_frac']:.4g} s"

@@ -180,7 +180,7 @@ def run(scenario: Scenario, out: str | os.PathLike | None = None, seed: int | No
     start = time.perf_counter()
     bed = deposit(scenario, cache_dir, _deposit_bar() if progress else None)
     sim = Simulation(gravity=(0.0, 0.0, -scenario["drop.gravity"]), dt=scenario["solver.dt"],
-                     time_step_safety=scenario["solver.time_step_safety"])
+                     time_step_safety=None if scenario["solver.dt"] is not None else scenario["solver.time_step_safety"])
     rock = rock_material(scenario)
     size = scenario["block.size"]
     sim.add_bed(bed, rock, wall_height=bed.height + 3.0 * size, breakable=scenario["breakage.bed_breakable"])
@@ -193,14 +193,28 @@ def run(scenario: Scenario, out: str | os.PathLike | None = None, seed: int | No
     if directory is not None:
         directory.mkdir(parents=True, exist_ok=True)
     observer = _Observer(sim, scenario, int(block_id), directory)
-    observer.simulate(progress)
+    failure = None
+    try:
+        observer.simulate(progress)
+    except ValueError as err:  # the engine refused a step (e.g. a fixed dt above the bound of small fragments)
+        failure = f"the engine stopped at t = {sim.time:.6g} s: {err}"
+        if scenario["solver.dt"] is not None:
+            failure += f" (solver.dt = {scenario['solver.dt']} s; leave it unset for the automatic step)"
     result = observer.result(resolved_inputs(scenario), v_imp, time.perf_counter() - start)
     fragments, timeseries = observer.fragments(), observer.timeseries()
+    if failure is not None:
+        result.update(status="failed", error=failure)
     if directory is not None:
         write_parquet(directory / "fragments.parquet", fragments)
         write_parquet(directory / "timeseries.parquet", timeseries)
         write_json(directory / "result.json", result)
+    if failure is not None:
+        raise RunError(failure + (f" (what was recorded is in {directory})" if directory is not None else ""))
     return RunResult(result, fragments, timeseries, directory)
+
+
+class RunError(RuntimeError):
+    """A run the engine could not finish; its files (``status = "failed"``) hold what was recorded."""
 
 
 def _enable_breakage(sim: Simulation, scenario: Scenario, block_id: int) -> None:
@@ -442,5 +456,5 @@ class _Observer:
                 "wall_s": wall_s, "status": "complete"}
 
 
-__all__ = ["RunResult", "run", "deposit", "rock_material", "wall_material", "breakage_params",
+__all__ = ["RunError", "RunResult", "run", "deposit", "rock_material", "wall_material", "breakage_params",
            "resolved_inputs", "default_cache_dir"]
