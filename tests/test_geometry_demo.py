@@ -1,4 +1,4 @@
-"""The interim demo writes a VTK file with every body and a PNG picture."""
+"""The geometry gallery writes a VTK file with every body and a PNG picture."""
 from rockfrag.geometry_demo import main
 from rockfrag.vtk import read_vtu
 

@@ -45,7 +45,8 @@ def test_result_json_has_the_documented_schema(first):
     assert r["schema_version"] == 1 and r["status"] == "complete" and r["rockfrag_version"] == rockfrag.__version__
     assert set(r["outcome"]) == OUTCOME_KEYS
     assert set(r["energy"]) == {"kinetic", "potential", "elastic", "dissipated_normal", "dissipated_friction",
-                                "total_initial", "total_final", "relative_drift"}
+                                "dissipated_numerical", "restructured", "total_initial", "total_final",
+                                "relative_drift"}
     inputs = r["inputs"]
     assert inputs["block"]["size"] == 0.3 and inputs["run"]["seed"] == 3 == r["seed"]
     assert inputs["material"]["density"] == rockfrag.Material.ore().density        # preset filled in

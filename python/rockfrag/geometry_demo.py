@@ -1,5 +1,5 @@
-"""Interim ``make demo``: a handful of random rocks and one rock split by a Laguerre
-tessellation, written to a ParaView file and drawn to a PNG. ``main(out_dir)``."""
+"""A geometry gallery (``python -m rockfrag.geometry_demo [DIR]``): a handful of random rocks
+and one rock split by a Laguerre tessellation, written to a ParaView file and drawn to a PNG. ``main(out_dir)``."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -94,3 +94,8 @@ def main(out_dir: str | Path = "out/demo") -> dict[str, Path]:
     print(f"wrote {vtu} (open in ParaView; cell data: id, volume, size, sphericity, kind)")
     print(f"wrote {png}")
     return {"vtu": vtu, "png": png}
+
+
+if __name__ == "__main__":
+    import sys
+    main(sys.argv[1] if len(sys.argv) > 1 else "out/geometry")

@@ -342,7 +342,9 @@ class _Observer:
                           "kinetic": energy["kinetic_translational"] + energy["kinetic_rotational"],
                           "potential": energy["potential"], "elastic": energy["elastic"],
                           "dissipated_normal": energy["dissipated_normal"],
-                          "dissipated_friction": energy["dissipated_friction"], "total": energy["total"],
+                          "dissipated_friction": energy["dissipated_friction"],
+                          "dissipated_numerical": energy["dissipated_numerical"],
+                          "restructured": energy["restructured"], "total": energy["total"],
                           "contacts": int(len(contacts["pairs"]))})
         if self.vtk is not None and sim.time >= self.next_vtk - 0.5 * sim.dt:
             self.vtk.write()
@@ -449,6 +451,7 @@ class _Observer:
                   "potential": final["potential"], "elastic": final["elastic"],
                   "dissipated_normal": final["dissipated_normal"],
                   "dissipated_friction": final["dissipated_friction"],
+                  "dissipated_numerical": final["dissipated_numerical"], "restructured": final["restructured"],
                   "total_initial": self.energy_initial["total"], "total_final": final["total"],
                   "relative_drift": (final["total"] - self.energy_initial["total"]) / scale}
         return {"schema_version": SCHEMA_VERSION, "rockfrag_version": __version__, "seed": s.seed,

@@ -178,7 +178,9 @@ class Simulation:
 
     def energy(self) -> dict:
         """Energy balance, J: kinetic_translational, kinetic_rotational, potential, elastic,
-        dissipated_normal, dissipated_friction and their sum ``total`` (constant in time)."""
+        dissipated_normal, dissipated_friction, dissipated_numerical (damping, bodies put to
+        sleep), restructured (spring energy changed by breakage: removed parents' contacts minus
+        the contacts fragments are born into) and their sum ``total`` (constant in time)."""
         return self._sim.energy()
 
     def contacts(self) -> dict:

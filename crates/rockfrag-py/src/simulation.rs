@@ -193,6 +193,8 @@ impl PySimulation {
         d.set_item("elastic", e.elastic)?;
         d.set_item("dissipated_normal", e.dissipated_normal)?;
         d.set_item("dissipated_friction", e.dissipated_friction)?;
+        d.set_item("dissipated_numerical", e.dissipated_numerical)?;
+        d.set_item("restructured", e.restructured)?;
         d.set_item("total", e.total())?;
         Ok(d)
     }

@@ -74,6 +74,9 @@ pub struct Bodies {
     pub peak_contacts: Vec<Option<(Vec3, f64)>>,
     /// Positions at the last broad-phase rebuild.
     pub anchors: Vec<Vec3>,
+    /// Added since the last force evaluation: contacts it already overlaps at its first
+    /// evaluation are adopted (see `World::restructured`).
+    pub newborn: Vec<bool>,
 }
 
 /// Everything needed to push one body.
@@ -131,6 +134,7 @@ impl Bodies {
         self.loading_energies.push(0.0);
         self.peak_contacts.push(None);
         self.anchors.push(b.position);
+        self.newborn.push(true);
     }
 
     /// Remove the body at index `i`, keeping the order of the others.
@@ -158,6 +162,7 @@ impl Bodies {
         self.loading_energies.remove(i);
         self.peak_contacts.remove(i);
         self.anchors.remove(i);
+        self.newborn.remove(i);
     }
 
     /// Whether body i is integrated this step.

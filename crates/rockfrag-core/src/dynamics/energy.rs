@@ -18,12 +18,16 @@ pub struct EnergyBalance {
     pub dissipated_friction: f64,
     /// Removed by the temporary numerical damping and by putting bodies to sleep.
     pub dissipated_numerical: f64,
+    /// Elastic energy of the contacts removed with bodies (a broken parent) minus that of the
+    /// contacts new bodies (its fragments) were born into: the springs' energy changed by the
+    /// change of structure, not by motion.
+    pub restructured: f64,
 }
 
 impl EnergyBalance {
     /// Sum of all terms: constant over a run.
     pub fn total(&self) -> f64 {
-        self.kinetic_translational + self.kinetic_rotational + self.potential + self.elastic + self.dissipated_normal + self.dissipated_friction + self.dissipated_numerical
+        self.kinetic_translational + self.kinetic_rotational + self.potential + self.elastic + self.dissipated_normal + self.dissipated_friction + self.dissipated_numerical + self.restructured
     }
 
     /// Kinetic energy, translational + rotational.

@@ -86,6 +86,8 @@ pub struct World {
     pub(super) dissipated_normal: f64,
     pub(super) dissipated_friction: f64,
     pub(super) dissipated_numerical: f64,
+    /// See `EnergyBalance::restructured`.
+    pub(super) restructured: f64,
     pub(super) pending_error: Option<EngineError>,
     pub(super) timings: StepTimings,
 }
@@ -137,6 +139,7 @@ impl World {
             dissipated_normal: 0.0,
             dissipated_friction: 0.0,
             dissipated_numerical: 0.0,
+            restructured: 0.0,
             pending_error: None,
             timings: StepTimings::default(),
         }
@@ -241,6 +244,8 @@ impl World {
     }
 
     fn after_removal(&mut self, removed: &[BodyId]) {
+        let gone = |p: &PairState| removed.contains(&p.a) || matches!(p.b, Contactee::Body(b) if removed.contains(&b));
+        self.restructured += self.pairs.iter().chain(&self.wall_pairs).filter(|p| gone(p)).map(|p| p.elastic).sum::<f64>();
         self.index_of = self.bodies.ids.iter().enumerate().map(|(i, &id)| (id, i)).collect();
         let index_of = &self.index_of;
         let keep = |p: &mut PairState| -> bool {
@@ -581,7 +586,7 @@ impl World {
     /// The energy balance now.
     pub fn energy(&self) -> EnergyBalance {
         let b = &self.bodies;
-        let mut e = EnergyBalance { dissipated_normal: self.dissipated_normal, dissipated_friction: self.dissipated_friction, dissipated_numerical: self.dissipated_numerical, ..Default::default() };
+        let mut e = EnergyBalance { dissipated_normal: self.dissipated_normal, dissipated_friction: self.dissipated_friction, dissipated_numerical: self.dissipated_numerical, restructured: self.restructured, ..Default::default() };
         for i in (0..b.len()).filter(|&i| !b.fixed[i]) {
             e.kinetic_translational += 0.5 * b.masses[i] * b.velocities[i].length_squared();
             e.kinetic_rotational += 0.5 * b.angular_velocities[i].dot(b.angular_momenta[i]);

@@ -81,6 +81,14 @@ fn apply_laws(cx: &LawContext, p: &mut PairState) {
         }
     };
     let law = pair_law(k_a, k_b, mat_a, mat_b, cx.tangential_ratio);
+    // A newborn body (a fragment, or a body placed overlapping) adopts the overlap it is born
+    // with: as if loaded to it (no hysteresis booked, no loading work for the body), the
+    // spring's energy booked under `restructured` instead of being created from nothing.
+    let adopt = p.is_open() && (b.newborn[ia] || matches!(p.b, Contactee::Body(_)) && b.newborn[ib]);
+    if adopt {
+        p.normal_history.max_overlap = g.overlap;
+        p.last_overlap = g.overlap;
+    }
     let normal = walton_braun(&law.normal, g.overlap, &mut p.normal_history);
     if g.overlap > p.last_overlap {
         p.loading_work += 0.5 * (normal.force + p.law_force) * (g.overlap - p.last_overlap);
@@ -96,6 +104,7 @@ fn apply_laws(cx: &LawContext, p: &mut PairState) {
         EnergyPartition::Full => (1.0, 1.0),
     };
     p.elastic = normal.elastic_energy + tangential.elastic_energy;
+    p.adopted = if adopt { p.elastic } else { 0.0 };
     p.dissipated_normal = normal.dissipated;
     p.dissipated_friction = tangential.dissipated;
     p.force_a = -g.normal * normal_force + tangential.force;
@@ -135,6 +144,7 @@ impl World {
             });
         }
         self.accumulate();
+        self.bodies.newborn.iter_mut().for_each(|n| *n = false);
         self.forces_valid = true;
         let t2 = Instant::now();
         self.check_state()?;
@@ -156,6 +166,9 @@ impl World {
             if b.moves(ia) || is_body && b.moves(ib) {
                 self.dissipated_normal += p.dissipated_normal;
                 self.dissipated_friction += p.dissipated_friction;
+            }
+            if b.newborn[ia] || is_body && b.newborn[ib] {
+                self.restructured -= p.adopted;
             }
             b.forces[ia] += p.force_a;
             b.torques[ia] += p.torque_a;

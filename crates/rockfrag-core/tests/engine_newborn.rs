@@ -1,0 +1,96 @@
+//! Bodies born overlapping (fragments of a breakage, or bodies placed so): the overlap they are
+//! born with is adopted — no loading work, no hysteresis booked — and the spring energy it
+//! holds is booked under `EnergyBalance::restructured`, so the total stays constant across a
+//! breakage (spec §3 energy balance, §4 "specific contact energy": work while the overlap
+//! increases).
+mod engine_common;
+use engine_common::{awake_world, body, material, random_rock};
+use rockfrag_core::breakage::BreakageSettings;
+use rockfrag_core::dynamics::EnergyPartition;
+use rockfrag_core::material::Material;
+use rockfrag_core::math::Vec3;
+use rockfrag_core::simulation::Simulation;
+
+#[test]
+fn a_body_born_overlapping_the_floor_gets_no_loading_work_and_keeps_the_total() {
+    let mut w = awake_world(Vec3::ZERO);
+    let m = w.add_material(material(0.38, 0.0, 0.01)).unwrap();
+    w.add_plane(Vec3::ZERO, Vec3::Z, m);
+    let rock = random_rock(3, 0.2);
+    let lowest = rock.vertices().iter().map(|v| v.z).fold(f64::INFINITY, f64::min) - rock.centroid().z;
+    // 1 mm into the floor, at rest: the spring pushes it out.
+    let id = w.add_body(body(rock, m, Vec3::new(0.0, 0.0, -lowest - 1e-3), Vec3::ZERO)).unwrap();
+    let e0 = w.energy();
+    assert_eq!(e0.total(), e0.potential);
+    w.step_once().unwrap();
+    let e1 = w.energy();
+    assert!(e1.elastic > 0.0, "the overlap is held by the spring");
+    // One step of velocity Verlet: kinetic + elastic equals the adopted energy to O(dt²).
+    assert!((e1.restructured + e1.elastic + e1.kinetic()).abs() < 1e-3 * e1.elastic, "{e1:?}");
+    assert!(e1.restructured < 0.0);
+    assert_eq!(w.body_loading_energy(id), 0.0, "no loading work for the overlap it was born with");
+    assert_eq!(e1.dissipated_normal, 0.0);
+    for _ in 0..2000 {
+        w.step_once().unwrap();
+    }
+    let e = w.energy();
+    // Pushed out: the adopted spring energy became kinetic energy, total unchanged.
+    assert!(w.contacts().is_empty() && e.kinetic() > 0.9 * e1.elastic, "{e:?}");
+    let error = (e.total() - e0.total()).abs() / e1.elastic;
+    println!("born 1 mm deep: adopted {:.4e} J, kinetic after the push-out {:.4e} J, total error {error:.2e} of it", -e1.restructured, e.kinetic());
+    // The step's O(dt²) error at the start and end of the contact, no more.
+    assert!(error < 1e-2, "total {} -> {}", e0.total(), e.total());
+}
+
+#[test]
+fn total_energy_is_kept_across_a_breakage_on_the_floor() {
+    // A 0.3 m rock at 14 m/s onto the floor, no gravity; seeds until one breaks into fragments
+    // of ≥ 10 % of its size. Kinetic energy is split exactly (v + ω × r), the springs of the
+    // parent's contacts and of the fragments' birth contacts go to `restructured`.
+    let mut ore = Material::ore();
+    ore.stiffness_scale = 0.01;
+    let mut tried = 0;
+    for seed in 0..20 {
+        let mut w = awake_world(Vec3::ZERO);
+        let m = w.add_material(ore.clone()).unwrap();
+        w.add_plane(Vec3::ZERO, Vec3::Z, m);
+        let rock = random_rock(seed, 0.3);
+        let lowest = rock.vertices().iter().map(|v| v.z).fold(f64::INFINITY, f64::min) - rock.centroid().z;
+        let mut b = body(rock, m, Vec3::new(0.0, 0.0, -lowest + 1e-4), Vec3::new(0.0, 0.0, -14.0));
+        b.breakable = true;
+        w.add_body(b).unwrap();
+        let mut sim = Simulation::new(w);
+        let settings = BreakageSettings { seed, energy_partition: EnergyPartition::Full, min_fragment_fraction: 0.1, ..Default::default() };
+        sim.enable_breakage(settings).unwrap();
+        let e0 = sim.world.energy();
+        let scale = e0.kinetic();
+        // Step by step: the total may move by the integrator's error, O(1e-4) of the kinetic
+        // energy per step here, but not jump when a body is replaced by its fragments (the
+        // springs of ~100 fragment contacts would add ½ K δ² each without the adoption).
+        let (mut events, mut worst_jump) = (0, 0.0f64);
+        while sim.world.time() < 1e-3 {
+            let before = sim.world.energy().total();
+            sim.step(1).unwrap();
+            let now = sim.breakage.as_ref().unwrap().events().len();
+            if now > events {
+                worst_jump = worst_jump.max((sim.world.energy().total() - before).abs() / scale);
+                events = now;
+            }
+        }
+        tried += 1;
+        if events == 0 {
+            continue;
+        }
+        let e = sim.world.energy();
+        let drift = (e.total() - e0.total()) / scale;
+        println!("seed {seed}: {events} breakage(s), {} bodies, restructured {:.4e} J, largest jump at a breakage step {worst_jump:.2e}, drift over 1 ms {drift:.2e} of the initial kinetic energy {scale:.4e} J", sim.world.body_ids().len(), e.restructured);
+        assert!(sim.world.body_ids().len() > 2);
+        assert!(worst_jump < 1e-3, "the total jumped by {worst_jump} of the kinetic energy at a breakage");
+        // Polyhedral contacts are not exactly conservative (the contact normal and point jump
+        // between faces): a pile of fragments drifts by about 1 % here (33× the kinetic energy
+        // without the adoption).
+        assert!(drift.abs() < 3e-2, "energy drift {drift} over the breakage: {e:?}");
+        return;
+    }
+    panic!("none of {tried} rocks broke");
+}
