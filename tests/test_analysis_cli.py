@@ -199,7 +199,7 @@ def test_missing_sweep_dir_message(tmp_path, capsys):
     assert "no such directory" in capsys.readouterr().err
     (tmp_path / "empty").mkdir()
     assert main(["analyze", str(tmp_path / "empty")]) == 2
-    assert "runs.parquet: missing" in capsys.readouterr().err
+    assert "no runs.parquet" in capsys.readouterr().err
 
 
 def test_single_point_sweep(tmp_path):

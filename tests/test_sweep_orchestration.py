@@ -141,3 +141,23 @@ def test_failed_runs_are_reported_and_the_others_kept(tmp_path):
         sweep(bad, tmp_path / "failing", workers=1, progress=False)
     assert len(info.value.failures) == N_RUNS
     assert pd.read_parquet(tmp_path / "failing" / "runs.parquet").empty
+
+
+def test_the_analysis_reads_a_real_sweep(pool_sweep, tmp_path):
+    # The sweep's files as written by the runner, analysed end to end: P per grid point, the
+    # fit of k, size distributions, force chains and the report.
+    from rockfrag.analysis.pipeline import AnalysisSettings, analyze_sweep
+
+    index, out = pool_sweep
+    result = analyze_sweep(out, tmp_path / "analysis", AnalysisSettings(n_bootstrap=20))
+    names = {p.name for p in result.files}
+    assert {"report.html", "k.json", "points.csv", "grading.csv"} <= names
+    assert any(n.startswith("force_chains") for n in names), result.notes
+    points = result.tables["points"]
+    broke = index.groupby("drop.height")["broke"].sum()
+    assert list(points["drop_height"]) == [2.0, 10.0] and list(points["repeats"]) == [3, 3]
+    assert list(points["broken"]) == [broke[2.0], broke[10.0]]
+    assert list(points["probability"]) == [broke[2.0] / 3, broke[10.0] / 3]
+    runs = result.tables["runs_breakage"]
+    assert list(runs["n_fragments"]) == list(index["n_fragments"])
+    assert result.fit.n_points == 2 and result.fit.k > 0

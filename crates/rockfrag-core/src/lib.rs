@@ -3,8 +3,8 @@
 //! Layers (see `docs/architecture.md`): `geometry` (convex polyhedra, clipping, hull,
 //! Laguerre tessellation, rock shapes) -> `contact` (broad/narrow phase, contact laws) ->
 //! `dynamics` (bodies, integration, walls) -> `breakage` (energy, damage, progeny,
-//! fragmentation) -> `scenario` (bed deposition, drop tests) with `observe` (what a run
-//! records). No Python and no file formats beyond what callers are given.
+//! fragmentation) -> `scenario` (bed deposition, drop tests); `simulation` ties the world and
+//! the breakage model together. No Python and no file formats.
 
 /// Math types used throughout: the glam types re-exported by parry3d-f64.
 pub mod math {

@@ -1,6 +1,6 @@
 """Analysis of a sweep (spec §5): plain functions on arrays and DataFrames.
 
-- :mod:`.sweep`: ``load_sweep`` (docs/results.md layout).
+- :mod:`.sweep`: ``read_sweep`` (docs/results.md layout).
 - :mod:`.probability`: binomial standard error, Wilson interval, the per-point table.
 - :mod:`.fit`: ``fit_slope`` — k of P* = k sqrt(v*) by Levenberg–Marquardt with intervals.
 - :mod:`.sizes`: passing curves, d_x, Cu.
@@ -19,7 +19,7 @@ _EXPORTS = {
     "binomial_standard_error": "probability", "point_table": "probability",
     "wilson_interval": "probability", "relative_breakage": "relative_breakage",
     "characteristic_size": "sizes", "grading_statistics": "sizes", "passing_curve": "sizes",
-    "load_sweep": "sweep",
+    "read_sweep": "sweep",
 }
 __all__ = sorted(_EXPORTS)
 

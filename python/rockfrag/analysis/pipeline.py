@@ -18,7 +18,7 @@ from rockfrag.analysis.relative_breakage import breakage_potential, relative_bre
 from rockfrag.analysis.report import write_report
 from rockfrag.analysis.sizes import (characteristic_size, grading_statistics, mean_passing,
                                      passing_curve, relative_size_grid)
-from rockfrag.analysis.sweep import Sweep, load_sweep
+from rockfrag.analysis.sweep import Sweep, read_sweep
 from rockfrag.model import write_k_file
 
 
@@ -202,7 +202,7 @@ def analyze_sweep(sweep_dir, out_dir=None, settings: AnalysisSettings | None = N
     AnalysisResult
     """
     settings = settings or AnalysisSettings()
-    sweep = load_sweep(sweep_dir)
+    sweep = read_sweep(sweep_dir)
     out = Path(out_dir) if out_dir is not None else sweep.path / "analysis"
     tables_dir, fig_dir = out / "tables", out / "figures"
     notes: list[str] = []

@@ -9,6 +9,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from rockfrag.results import load_sweep
+
 #: Standard gravity of the spec (m/s²): v_imp = sqrt(2 g h).
 GRAVITY = 9.81
 
@@ -52,8 +54,8 @@ def _read_outcome(run_dir: Path) -> dict:
         raise ValueError(f"{path}: not a result.json with an 'outcome' ({exc})") from None
 
 
-def load_sweep(sweep_dir) -> Sweep:
-    """Read ``SWEEP_DIR/runs.parquet`` and ``sweep.json``.
+def read_sweep(sweep_dir) -> Sweep:
+    """Read ``SWEEP_DIR/runs.parquet`` (:func:`rockfrag.load_sweep`) and ``sweep.json`` for the analysis.
 
     Parameters
     ----------
@@ -73,10 +75,7 @@ def load_sweep(sweep_dir) -> Sweep:
     if not path.is_dir():
         raise ValueError(f"sweep directory {str(path)!r}: no such directory")
     runs_file = path / "runs.parquet"
-    if not runs_file.is_file():
-        raise ValueError(f"{runs_file}: missing; is {str(path)!r} a sweep directory "
-                         "(docs/results.md)?")
-    runs = pd.read_parquet(runs_file)
+    runs = load_sweep(path)
     missing = [c for c in _REQUIRED if c not in runs.columns]
     if missing:
         raise ValueError(f"{runs_file}: column(s) {', '.join(missing)} missing "
