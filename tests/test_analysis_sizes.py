@@ -58,3 +58,22 @@ def test_bad_fragments():
         passing_curve([0.1], [0.0])
     with pytest.raises(ValueError, match="fraction"):
         characteristic_size([1.0], [1.0], 0.0)
+
+
+def test_booked_fines_count_below_the_smallest_simulated_size(tmp_path):
+    # fines = "book": 2 kg finer than d_min = 0.05 D is not in fragments.parquet; the grading
+    # must still pass 2/10 of the mass below d_min and (2 + 3)/10 at 0.3 m.
+    import json
+
+    import pandas as pd
+
+    from rockfrag.analysis.pipeline import _with_fines
+
+    (tmp_path / "result.json").write_text(json.dumps({"inputs": {"breakage": {"min_fragment_fraction": 0.05}}}))
+    run = pd.Series({"run_dir": tmp_path, "block_size": 1.0, "fines_mass": 2.0})
+    fragments = pd.DataFrame({"size": [0.3, 0.6], "mass": [3.0, 5.0]})
+    both = _with_fines(fragments, run)
+    assert both["mass"].sum() == 10.0 and both["size"].min() < 0.05
+    sizes, passing = passing_curve(both["size"], both["mass"])
+    assert sizes[0] < 0.05 and list(passing) == pytest.approx([0.2, 0.5, 1.0])
+    assert _with_fines(fragments, run.drop("fines_mass")) is fragments

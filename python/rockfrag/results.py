@@ -30,7 +30,8 @@ TIMESERIES_COLUMNS = ["time", "block_e_cum", "block_p", "kinetic", "potential", 
 CONTACT_COLUMNS = ["time", "body_a", "body_b", "xa", "ya", "za", "xb", "yb", "zb",
                    "px", "py", "pz", "normal_force", "tangential_force"]
 #: Outcome columns of runs.parquet, after run_id, point, repeat, seed and the swept keys.
-OUTCOME_COLUMNS = ["broke", "t_imp", "t_frac", "e_cum_final", "p_run", "n_fragments", "end_reason"]
+OUTCOME_COLUMNS = ["broke", "t_imp", "t_frac", "e_cum_final", "p_run", "n_fragments", "fines_mass",
+                   "end_reason"]
 
 
 def _temporary(path: Path) -> Path:
@@ -138,7 +139,7 @@ def index_frame(rows: list[dict], swept_keys: list[str]) -> pd.DataFrame:
     """runs.parquet as a DataFrame: one row per run sorted by run_id, the documented columns."""
     columns = ["run_id", "point", "repeat", "seed", *swept_keys, *OUTCOME_COLUMNS, "wall_s", "path"]
     frame = pd.DataFrame(sorted(rows, key=lambda r: r["run_id"]), columns=columns)
-    for c in ("t_imp", "t_frac", "e_cum_final", "p_run", "wall_s"):
+    for c in ("t_imp", "t_frac", "e_cum_final", "p_run", "fines_mass", "wall_s"):
         frame[c] = frame[c].astype("float64")
     for c in ("point", "repeat", "n_fragments"):
         frame[c] = frame[c].astype("int64")

@@ -1,6 +1,8 @@
 """``analyze_sweep``: every table, figure and the report of a sweep directory."""
 from __future__ import annotations
 
+import json
+
 import warnings
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -84,14 +86,27 @@ class AnalysisResult:
 _KEYS = ["point", "block_size", "drop_height", "bed_size"]
 
 
+def _with_fines(fragments: pd.DataFrame, run) -> pd.DataFrame:
+    """The fragments plus the mass booked as fines (``fines = "book"``), as one row below the
+    smallest simulated size d_min = min_fragment_fraction·D: passing fractions at sizes ≥ d_min
+    are then exact whatever the fines' own grading."""
+    fines = float(run.get("fines_mass", 0.0) or 0.0)
+    if fines <= 0.0:
+        return fragments
+    inputs = json.loads((run["run_dir"] / "result.json").read_text())["inputs"]
+    d_min = inputs["breakage"]["min_fragment_fraction"] * run["block_size"]
+    return pd.concat([fragments, pd.DataFrame({"size": [0.5 * d_min], "mass": [fines]})], ignore_index=True)
+
+
 def _read_fragments(sweep: Sweep, notes: list[str]) -> dict[str, pd.DataFrame]:
-    """fragments.parquet of every run that has one (missing ones are noted, not fatal)."""
+    """fragments.parquet of every run that has one, with its booked fines (missing ones are
+    noted, not fatal)."""
     out, missing = {}, []
     for _, run in tqdm(sweep.runs.iterrows(), total=len(sweep.runs), desc="fragments",
                        unit="run", disable=None):
         path = run["run_dir"] / "fragments.parquet"
         if path.is_file():
-            out[run["run_id"]] = pd.read_parquet(path, columns=["size", "mass"])
+            out[run["run_id"]] = _with_fines(pd.read_parquet(path, columns=["size", "mass"]), run)
         else:
             missing.append(str(run["run_id"]))
     if missing:
