@@ -12,6 +12,7 @@ import hashlib
 import io
 import json
 import os
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -197,6 +198,12 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
     bed = Bed(vertices=raw["vertices"], positions=raw["positions"], orientations=raw["orientations"],
               height=raw["height"], packing_fraction=raw["packing_fraction"], inputs=inputs,
               stages=raw["stages"])
+    if not raw["held"]:
+        moved = max(s["displacement"] for s in raw["stages"] if s["stage"] == "hold") / float(particle_size)
+        warnings.warn(f"bed deposition: the settled bed did not hold still undamped (a rock moved {moved:.3g} d "
+                      f"in deposit.hold_time = {inputs['settings']['hold_time']} s, more than "
+                      f"deposit.hold_displacement = {inputs['settings']['hold_displacement']} d); it is used as "
+                      "it is", stacklevel=2)
     if path is not None:
         bed.save(path)
     return bed

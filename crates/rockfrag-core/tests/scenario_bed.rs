@@ -50,7 +50,7 @@ fn a_300_rock_bed_settles_in_its_box_and_is_bit_identical_on_1_and_2_threads() {
     }
     let phi = bed.packing_fraction();
     let height = bed.height();
-    println!("packing fraction {phi:.4}, height {height:.4} m, stages {:#?}", one.stages);
+    println!("packing fraction {phi:.4}, height {height:.4} m, held still undamped: {}, stages {:#?}", one.held, one.stages);
     assert!((0.45..=0.65).contains(&phi), "packing fraction {phi}");
     // Solid volume over the box volume up to the height bounds φ from below: a sanity check of
     // the height and of the volume below the cut.

@@ -189,6 +189,7 @@ fn deposit_bed<'py>(
         })
         .collect::<PyResult<Vec<_>>>()?;
     d.set_item("stages", stages)?;
+    d.set_item("held", deposit.held)?;
     Ok(d)
 }
 

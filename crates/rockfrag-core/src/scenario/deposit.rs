@@ -18,7 +18,11 @@
 //!    rebuilt at rest in a fresh world (no contact history, exactly as a loaded bed file),
 //!    damping and sleeping off, and no rock may move more than `hold_displacement` (1e-3 d)
 //!    in `hold_time` (0.1 s); if one does, the bed is damped again ("relax") and the hold
-//!    retried. The bed returned is the state a hold started from and passed.
+//!    retried, up to 3 times. The bed returned is the state a hold started from and passed
+//!    (`Deposit::held`), or after 3 failed holds the last relaxed state, with `held = false`
+//!    and the holds' displacements in the stage reports: polyhedral contacts are not exactly
+//!    conservative (the contact point and normal jump between faces), so an undamped pile can
+//!    slowly gain energy; callers warn about it instead of losing the deposition.
 //! 4. Stiffening: the bed is rebuilt with f_s multiplied by `stiffening_factor` (default 10)
 //!    and relaxed (damped) until at rest, repeatedly, until the material's own f_s: the
 //!    overlaps shrink to those of the final stiffness without a violent jump.
@@ -42,8 +46,8 @@ use rand::RngExt;
 use std::f64::consts::TAU;
 use std::time::Instant;
 
-/// Holds tried before the deposition gives up on the bed staying still undamped.
-const MAX_HOLD_ATTEMPTS: usize = 20;
+/// Holds tried before the deposition returns a bed that did not stay still undamped.
+const MAX_HOLD_ATTEMPTS: usize = 3;
 
 /// What a bed is made of: with the seed, this identifies a bed (the cache key).
 #[derive(Clone, Debug, PartialEq)]
@@ -106,7 +110,7 @@ impl Default for DepositSettings {
         DepositSettings {
             soft_stiffness_scale: 1e-3,
             stiffening_factor: 10.0,
-            damping: 5.0,
+            damping: 10.0,
             stiffen_damping: 20.0,
             time_step_safety: 0.2,
             kinetic_tolerance: 1e-6,
@@ -196,6 +200,8 @@ pub struct Deposit {
     pub bed: Bed,
     /// One entry per stage, in order.
     pub stages: Vec<StageReport>,
+    /// Whether the last hold passed (see the module documentation).
+    pub held: bool,
 }
 
 /// Called with each progress report; an `Err` aborts the deposition with that message.
@@ -226,6 +232,7 @@ pub fn deposit_bed(spec: &BedSpec, settings: &DepositSettings, progress: Progres
         plan.push(("stiffen", target, true));
     }
     let last = plan.len() - 1;
+    let mut held = false;
     for (k, (name, stiffness, elastic)) in plan.into_iter().enumerate() {
         let mut world = build_world(spec, stiffness / target, elastic, start.wall_height, &rocks, &velocities, settings)?;
         let mut stage = StageRun { world: &mut world, radii: &radii, g: spec.gravity, stiffness, steps: &mut steps };
@@ -238,11 +245,11 @@ pub fn deposit_bed(spec: &BedSpec, settings: &DepositSettings, progress: Progres
         rocks = read_rocks(&world)?;
         velocities = world.velocities().iter().copied().zip(world.angular_velocities().iter().copied()).collect();
         if k == last {
-            hold(spec, settings, start.wall_height, stiffness, &radii, &mut rocks, &mut stages, &mut steps, progress)?;
+            held = hold(spec, settings, start.wall_height, stiffness, &radii, &mut rocks, &mut stages, &mut steps, progress)?;
         }
     }
     let bed = Bed { length: spec.length, width: spec.width, particle_size: spec.particle_size, rocks };
-    Ok(Deposit { bed, stages })
+    Ok(Deposit { bed, stages, held })
 }
 
 /// The hold test of the last stage: the bed, rebuilt at rest in a fresh world (no contact
@@ -250,7 +257,8 @@ pub fn deposit_bed(spec: &BedSpec, settings: &DepositSettings, progress: Progres
 /// within `hold_displacement`·d of its place for `hold_time`. The rebuild rings elastically
 /// (the tangential springs restart from zero) at speeds ~ g·√(m/K) but goes nowhere; a rock
 /// with an unbalanced acceleration a moves a·t²/2 and fails. If it does not, it is damped in that world until at rest and tried
-/// again. The bed kept is the state at the start of the hold that passed.
+/// again, at most `MAX_HOLD_ATTEMPTS` times. Returns whether a hold passed; the bed kept is the
+/// state at the start of the hold that passed, or the last relaxed state.
 #[allow(clippy::too_many_arguments)]
 fn hold(
     spec: &BedSpec,
@@ -262,7 +270,7 @@ fn hold(
     stages: &mut Vec<StageReport>,
     steps: &mut u64,
     progress: Progress,
-) -> Result<(), String> {
+) -> Result<bool, String> {
     let soften = stiffness / spec.material.stiffness_scale;
     let (duration, creep) = (settings.hold_time, settings.hold_displacement * spec.particle_size);
     let at_rest = vec![(Vec3::ZERO, Vec3::ZERO); rocks.len()];
@@ -274,17 +282,13 @@ fn hold(
         let held = report.displacement <= creep;
         stages.push(report);
         if held {
-            return Ok(());
+            return Ok(true);
         }
         stage.world.set_numerical_damping(settings.stiffen_damping);
         stages.push(stage.run("relax", settings, progress, &mut |m| m.at_rest)?);
         *rocks = read_rocks(&world)?;
     }
-    Err(format!(
-        "bed deposition: in {MAX_HOLD_ATTEMPTS} tries the bed did not stay within deposit.hold_displacement = {} \
-         particle sizes for deposit.hold_time = {duration} s undamped",
-        settings.hold_displacement
-    ))
+    Ok(false)
 }
 
 fn validate_spec(spec: &BedSpec) -> Result<(), String> {
