@@ -16,7 +16,7 @@
 //!    never active during an impact. A damped bed creeps at v ≤ F_unbalanced/(m·c) and
 //!    could pass the speed test unbalanced, so the last stage ends with a "hold": the bed is
 //!    rebuilt at rest in a fresh world (no contact history, exactly as a loaded bed file),
-//!    damping and sleeping off, and no rock may move more than `hold_displacement` (1e-3 d)
+//!    damping and sleeping off, and no rock may move more than `hold_displacement` (5e-3 d)
 //!    in `hold_time` (0.1 s); if one does, the bed is damped again ("relax") and the hold
 //!    retried, up to 3 times. The bed returned is the state a hold started from and passed
 //!    (`Deposit::held`), or after 3 failed holds the last relaxed state, with `held = false`
@@ -96,8 +96,9 @@ pub struct DepositSettings {
     /// Undamped time the bed, rebuilt without contact history, must hold still at the end
     /// (s): a bed kept still only by the damping creeps at (unbalanced force)/(m·c).
     pub hold_time: f64,
-    /// Largest displacement of a rock during the hold, in particle sizes (0.1 s and 1e-3 d
-    /// reject unbalanced accelerations above ≈ 0.004 g for d = 0.2 m).
+    /// Largest displacement of a rock during the hold, in particle sizes (0.1 s and 5e-3 d
+    /// reject unbalanced accelerations above ≈ 0.02 g for d = 0.2 m; the ringing of the
+    /// rebuild alone moves rocks by about 1e-3 d).
     pub hold_displacement: f64,
     /// Steps between two rest checks (and progress reports).
     pub check_every: usize,
@@ -117,7 +118,7 @@ impl Default for DepositSettings {
             max_speed: 5e-3,
             clearance: 0.02,
             hold_time: 0.1,
-            hold_displacement: 1e-3,
+            hold_displacement: 5e-3,
             check_every: 100,
             max_stage_time: 20.0,
         }
