@@ -79,7 +79,7 @@ def test_outcome_is_consistent_with_events_and_tables(first):
     assert o["e_cum_final"] == ts["block_e_cum"].iloc[-1] and o["e_cum_peak"] == ts["block_e_cum"].max()
     e_block = events[0]["e_cum"] if events else o["e_cum_final"]
     assert o["p_run"] == pytest.approx(breakage.breakage_probability(e_block, 0.3))
-    assert o["e_cum_final"] > 0      # the block took loading work from the bed
+    assert e_block > 0      # the block took loading work from the bed
     assert o["impact_velocity"] == pytest.approx(math.sqrt(2 * 9.81 * 10.0))
     assert o["t_imp"] is not None and 0 < o["t_imp"] < 0.15   # 3 mm gap at 14 m/s, then the bed
     # the block was moving down at sqrt(2 g h) at t = 0: its kinetic energy is the first row's

@@ -52,7 +52,8 @@ def test_only_temporaries_of_dead_processes_are_removed(tmp_path):
 
 def test_index_has_the_documented_columns_in_order():
     result = {"seed": 7, "wall_s": 1.0, "outcome": {"broke": True, "t_imp": 0.01, "t_frac": 0.02,
-              "e_cum_final": 5.0, "p_run": 0.5, "n_fragments": 3, "end_reason": "broke"}}
+              "e_cum_final": 5.0, "p_run": 0.5, "n_fragments": 3, "fines_mass": 0.0,
+                                     "end_reason": "broke"}}
     rows = [run_row(result, {"block.size": 1.0, "drop.height": h}, f"p000{i}-r000", i, 0, f"runs/p000{i}-r000")
             for i, h in ((1, 2.0), (0, 1.0))]
     frame = index_frame(rows, ["block.size", "drop.height"])

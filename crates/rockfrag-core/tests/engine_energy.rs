@@ -24,6 +24,9 @@ fn elastic_frictionless_rocks_conserve_energy_over_one_second() {
     let mut w = awake_world(Vec3::new(0.0, 0.0, -9.81));
     let m = w.add_material(material(1.0, 0.0, 1e-3)).unwrap();
     rocks_in_a_box(&mut w, 100, m);
+    // dt = 0.1·√(m/K): polyhedral contacts are not exactly conservative (the contact point and
+    // normal jump between faces), and at the default safety the 1 s drift is 0.9 %.
+    w.set_time_step(rockfrag_core::dynamics::TimeStep::Auto { safety: 0.1 }).unwrap();
     let e0 = w.energy();
     let steps = (1.0 / w.dt()).ceil() as usize;
     let (mut worst, mut max_contacts) = (0.0f64, 0);

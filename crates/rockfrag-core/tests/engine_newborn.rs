@@ -94,3 +94,69 @@ fn total_energy_is_kept_across_a_breakage_on_the_floor() {
     }
     panic!("none of {tried} rocks broke");
 }
+
+/// Σ m v and Σ (x × m v + R I Rᵀ ω) of the moving bodies other than `except`.
+fn momenta(w: &rockfrag_core::dynamics::World, except: u64) -> (Vec3, Vec3) {
+    let (mut p, mut l) = (Vec3::ZERO, Vec3::ZERO);
+    for i in (0..w.body_ids().len()).filter(|&i| !w.fixed_flags()[i] && w.body_ids()[i] != except) {
+        let (m, x, v, q) = (w.masses()[i], w.positions()[i], w.velocities()[i], w.orientations()[i]);
+        let spin = q * (w.principal_inertias()[i] * (q.inverse() * w.angular_velocities()[i]));
+        p += m * v;
+        l += x.cross(m * v) + spin;
+    }
+    (p, l)
+}
+
+#[test]
+fn a_breakage_keeps_momentum_and_the_other_contacts_history() {
+    // No gravity: a spinning 0.3 m rock hits a free 0.4 m rock at 14 m/s and breaks. Contact
+    // forces are equal and opposite at one point and the free-rotor integrator conserves both
+    // momenta, so Σ p and Σ L of all moving bodies stay constant through the breakage (the
+    // fragments get v + ω × r and ω). Meanwhile, far away, a cube is pressed slowly into a fixed
+    // one: the loading work of that contact keeps growing across the breakage step (its history
+    // is not reset when the pair list is rebuilt). Found with it: the eigen solver's absolute
+    // tolerance gave fragments a wrong inertia tensor (ΔL/L was 7e-3 here, now 1e-15).
+    let mut ore = Material::ore();
+    ore.stiffness_scale = 0.01;
+    for seed in 0..20 {
+        let mut w = awake_world(Vec3::ZERO);
+        let m = w.add_material(ore.clone()).unwrap();
+        let mut block = body(random_rock(seed, 0.3), m, Vec3::ZERO, Vec3::new(14.0, 0.0, 0.0));
+        block.angular_velocity = Vec3::new(0.0, 20.0, 30.0);
+        block.breakable = true;
+        w.add_body(block).unwrap();
+        w.add_body(body(random_rock(100 + seed, 0.4), m, Vec3::new(0.37, 0.0, 0.0), Vec3::ZERO)).unwrap();
+        let cube = |a: f64| rockfrag_core::geometry::ConvexPolyhedron::from_points(&(0..8).map(|i| Vec3::new((i & 1) as f64 - 0.5, ((i >> 1) & 1) as f64 - 0.5, ((i >> 2) & 1) as f64 - 0.5) * a).collect::<Vec<_>>()).unwrap();
+        let mut anvil = body(cube(0.2), m, Vec3::new(0.0, 3.0, 0.0), Vec3::ZERO);
+        anvil.fixed = true;
+        let anvil = w.add_body(anvil).unwrap();
+        let pressed = w.add_body(body(cube(0.2), m, Vec3::new(0.0, 3.0, 0.2 - 1e-6), Vec3::new(0.0, 0.0, -0.05))).unwrap();
+        let mut sim = Simulation::new(w);
+        let settings = BreakageSettings { seed, energy_partition: EnergyPartition::Full, min_fragment_fraction: 0.2, ..Default::default() };
+        sim.enable_breakage(settings).unwrap();
+        let (p0, l0) = momenta(&sim.world, pressed);
+        let pressed_work = |w: &rockfrag_core::dynamics::World| w.contacts().iter().filter(|c| (c.a == anvil || c.a == pressed) && c.b == rockfrag_core::contact::history::Contactee::Body(if c.a == anvil { pressed } else { anvil })).map(|c| c.loading_work).next();
+        let mut last_work = 0.0;
+        let mut broke_at = None;
+        while sim.world.time() < 5e-4 {
+            sim.step(1).unwrap();
+            let events = sim.breakage.as_ref().unwrap().events().len();
+            if let Some(work) = pressed_work(&sim.world) {
+                assert!(work >= last_work, "the pressed contact's loading work fell from {last_work} to {work} at t = {}", sim.world.time());
+                last_work = work;
+            }
+            if events > 0 && broke_at.is_none() {
+                broke_at = Some(sim.world.time());
+            }
+        }
+        let Some(t) = broke_at else { continue };
+        let (p, l) = momenta(&sim.world, pressed);
+        let (p_scale, l_scale) = (p0.length(), l0.length().max(p0.length() * 0.3));
+        println!("seed {seed}: broke at {t:.3e} s into {} bodies; |Δp|/|p| = {:.2e}, |ΔL|/|L| = {:.2e}, pressed contact's loading work {last_work:.3e} J", sim.world.body_ids().len(), (p - p0).length() / p_scale, (l - l0).length() / l_scale);
+        assert!(sim.world.body_ids().len() > 5 && last_work > 0.0);
+        assert!((p - p0).length() < 1e-10 * p_scale, "{p:?} vs {p0:?}");
+        assert!((l - l0).length() < 1e-10 * l_scale, "{l:?} vs {l0:?}");
+        return;
+    }
+    panic!("no block broke");
+}

@@ -180,3 +180,24 @@ fn awkward_point_clouds_give_a_valid_hull_or_an_error() {
         }
     }
 }
+
+#[test]
+fn principal_inertia_reconstructs_the_tensor_of_centimetre_cells() {
+    // R diag(I) Rᵀ = the inertia tensor to round-off, also for cells of ~1 cm, whose tensor
+    // per unit density is ~1e-8 m⁵ (an absolute tolerance in the eigen solver got them 10-50 %
+    // wrong, and with them every fragment's rotation).
+    let rock = rockfrag_core::geometry::random_rock(0.3, 5, &rockfrag_core::geometry::RockParams::default()).unwrap();
+    let pts: Vec<Vec3> = (0..30).map(|i| { let f = i as f64; Vec3::new((f * 0.37).sin(), (f * 0.71).cos(), (f * 1.3).sin()) * 0.08 }).collect();
+    let cells = rockfrag_core::geometry::laguerre_cells(&rock, &pts, &vec![0.0; pts.len()]).unwrap();
+    let mut checked = 0;
+    for c in cells.into_iter().flatten().chain([rock.clone()]) {
+        let a = c.inertia(1.0);
+        let (moments, axes) = c.principal_inertia();
+        let back = axes * rockfrag_core::math::Mat3::from_diagonal(moments) * axes.transpose();
+        let err = (0..3).map(|k| (a.col(k) - back.col(k)).length()).fold(0.0, f64::max) / moments.max_element();
+        assert!(err < 1e-12, "cell of volume {:.3e}: relative error {err:.2e}", c.volume());
+        assert!((axes.determinant() - 1.0).abs() < 1e-12);
+        checked += 1;
+    }
+    assert!(checked > 20);
+}

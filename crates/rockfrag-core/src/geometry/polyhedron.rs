@@ -87,12 +87,20 @@ impl ConvexPolyhedron {
 
     /// Principal moments (ascending) and axes (columns, right-handed) of the unit-density inertia.
     pub fn principal_inertia(&self) -> (Vec3, Mat3) {
-        let eig = SymmetricEigen3::new(self.mass().inertia_unit);
+        // parry's solver stops on an absolute tolerance: decomposed as given, the inertia of a
+        // centimetre fragment (~1e-8 m⁵ per unit density) came back 10-50 % off. Scaled to
+        // unit size first, it is exact to round-off.
+        let inertia = self.mass().inertia_unit;
+        let scale = inertia.to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if !(scale > 0.0 && scale.is_finite()) {
+            return (Vec3::ZERO, Mat3::IDENTITY);
+        }
+        let eig = SymmetricEigen3::new(inertia * (1.0 / scale));
         let mut axes = eig.eigenvectors;
         if axes.determinant() < 0.0 {
             axes.z_axis = -axes.z_axis;
         }
-        (eig.eigenvalues, axes)
+        (eig.eigenvalues * scale, axes)
     }
 
     /// Extents along the principal axes of inertia (max − min of the vertices' projections),
