@@ -36,8 +36,9 @@ fn a_300_rock_bed_settles_in_its_box_and_is_bit_identical_on_1_and_2_threads() {
     let spec = spec();
     let bed = &one.bed;
     assert_eq!(bed.rocks.len(), 300);
-    // At rest at the end of the last stage (the deposition's own criteria).
-    let last = one.stages.last().unwrap();
+    // At rest at the end of the last damped stage, the state the bed is taken from (the
+    // deposition's own criteria; an undamped hold after it rings and is judged by displacement).
+    let last = one.stages.iter().rev().find(|s| s.stage != "hold").unwrap();
     let settings = DepositSettings::default();
     assert!(last.kinetic_ratio <= settings.kinetic_tolerance && last.max_speed <= settings.max_speed, "{last:?}");
     assert_eq!(last.stiffness_scale, spec.material.stiffness_scale);
