@@ -69,9 +69,9 @@ def test_add_bed_puts_the_rocks_at_rest_where_they_settled(bed_and_reports):
     assert len(ids) == 24
     np.testing.assert_allclose(sim.positions, bed.positions, atol=1e-12)
     sim.run(0.05)
-    # The bed passed the deposition's hold test (no rock moving more than 1e-3 d in 0.1 s
-    # undamped from a fresh rebuild): loaded again it stays in place, up to that creep.
-    assert np.abs(sim.positions - bed.positions).max() < 1e-3 * 0.2
+    # The bed passed the deposition's hold test (no rock moving more than hold_displacement·d
+    # in 0.1 s undamped from a fresh rebuild): loaded again it stays in place, up to that creep.
+    assert np.abs(sim.positions - bed.positions).max() < rockfrag.bed.DEPOSIT_DEFAULTS["hold_displacement"] * 0.2
     assert np.linalg.norm(sim.velocities, axis=1).max() < 0.02
 
 
