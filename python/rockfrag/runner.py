@@ -309,7 +309,8 @@ class _Observer:
                 if self.t_imp is None:
                     # one step at a time until the block touches: t_imp to within one step
                     self.sim.step(1)
-                    self.t_imp = self.sim.time if self._touching(self.sim.contacts()).any() else None
+                    touching = self._touching(self.sim.contacts(), self.block_family())
+                    self.t_imp = self.sim.time if touching.any() else None
                     if self.sim.time < next_sample - 0.5 * self.sim.dt:
                         continue
                 else:
@@ -324,17 +325,17 @@ class _Observer:
             if bar is not None:
                 bar.close()
 
-    def _touching(self, contacts: dict) -> np.ndarray:
+    def _touching(self, contacts: dict, family: list[int]) -> np.ndarray:
         """Per contact: whether it touches a body of the block."""
         pairs = contacts["pairs"]
-        return np.isin(pairs, self.block_family()).any(axis=1) if len(pairs) else np.zeros(0, bool)
+        return np.isin(pairs, family).any(axis=1) if len(pairs) else np.zeros(0, bool)
 
     def _sample(self) -> bool:
         """Record one timeseries row and the snapshots due; True when the outcome is decided."""
         sim, s = self.sim, self.scenario
         contacts = sim.contacts()
         family = self.block_family()
-        touching = self._touching(contacts)
+        touching = self._touching(contacts, family)
         energy = sim.energy()
         e_cum, size = self.block_e_cum(family)
         self.rows.append({"time": sim.time, "block_e_cum": e_cum,

@@ -148,7 +148,6 @@ impl World {
             });
         }
         self.accumulate();
-        self.bodies.newborn.iter_mut().for_each(|n| *n = false);
         self.forces_valid = true;
         let t2 = Instant::now();
         self.check_state()?;

@@ -36,6 +36,9 @@ impl World {
         if self.pairs_dirty || !self.forces_valid {
             self.rebuild_pairs();
             self.compute_forces(0.0)?;
+            // Bodies are only added through a structural change, so this re-evaluation is
+            // their first: from now on they are ordinary bodies.
+            self.bodies.newborn.iter_mut().for_each(|n| *n = false);
         }
         let t1 = Instant::now();
         self.kick(0.5 * h);
