@@ -3,6 +3,8 @@ import json
 import os
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -48,6 +50,22 @@ def test_only_temporaries_of_dead_processes_are_removed(tmp_path):
     stale.mkdir()
     assert remove_stale_temporaries(runs) == [stale]
     assert mine.exists() and not stale.exists()
+
+
+def test_temporaries_of_zombie_and_reused_pids_are_removed(tmp_path):
+    runs = tmp_path / "runs"
+    mine = temporary_run_dir(runs, "p0001-r000")
+    child = subprocess.Popen([sys.executable, "-c", "pass"])
+    while Path(f"/proc/{child.pid}/stat").read_text().split(") ")[1][0] != "Z":   # exited, not reaped
+        time.sleep(0.01)
+    zombie = runs / mine.name.replace(f"-{os.getpid()}", f"-{child.pid}")
+    zombie.mkdir()
+    reused = runs / mine.name.replace("p0001", "p0002")      # my PID, but made before I started
+    reused.mkdir()
+    os.utime(reused, (1.0e9, 1.0e9))
+    assert sorted(remove_stale_temporaries(runs)) == sorted([zombie, reused])
+    assert mine.exists()
+    child.wait()
 
 
 def test_index_has_the_documented_columns_in_order():

@@ -109,21 +109,42 @@ def remove_stale_temporaries(runs_dir: Path) -> list[Path]:
     removed = []
     for tmp in runs_dir.glob(".tmp-*"):
         owner, _, pid = tmp.name.rpartition("-")
-        if not owner.endswith(f"-{host}") or not pid.isdigit() or _alive(int(pid)):
+        if not owner.endswith(f"-{host}") or not pid.isdigit() or _owner_alive(int(pid), tmp):
             continue
         shutil.rmtree(tmp, ignore_errors=True) if tmp.is_dir() else tmp.unlink(missing_ok=True)
         removed.append(tmp)
     return removed
 
 
-def _alive(pid: int) -> bool:
+def _owner_alive(pid: int, tmp: Path) -> bool:
+    """Whether process ``pid`` still runs and is the one that created ``tmp``.
+
+    A killed worker stays a zombie until its parent or init reaps it (in a container whose init
+    does not reap, for good) and answers ``kill(pid, 0)``; a reaped PID may be reused by a new
+    process. On Linux both are read from ``/proc/<pid>/stat`` (state, field 3; start time in
+    clock ticks after boot, field 22; proc(5)); elsewhere only the signal test is made.
+    """
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
     except PermissionError:
+        pass
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+        boot = next(float(line.split()[1]) for line in Path("/proc/stat").read_text().splitlines()
+                    if line.startswith("btime"))
+    except (OSError, StopIteration):
         return True
-    return True
+    fields = stat[stat.rindex(")") + 2:].split()          # after "pid (comm) "
+    if fields[0] in ("Z", "X"):
+        return False
+    started = boot + int(fields[19]) / os.sysconf("SC_CLK_TCK")
+    try:
+        created = tmp.stat().st_mtime
+    except OSError:
+        return True
+    return started <= created + 1.0          # btime and the clock ticks are whole seconds
 
 
 def run_row(result: dict, swept: dict, run_id: str, point: int, repeat: int, path: str) -> dict:
