@@ -26,11 +26,10 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 #: Deposition of the bench bed, looser than the defaults to keep the first run short (the
-#: bench times the impact, not the deposition): one stiffening step from f_s = 1e-3 straight to
-#: the bench's f_s, at rest meaning KE < 1e-5 of the potential energy scale and surface speeds
-#: below 2 cm/s, and the undamped hold allowing 5e-3 d of creep in 0.1 s.
-BED_SETTINGS = {"stiffening_factor": 100.0, "kinetic_tolerance": 1e-5, "max_speed": 0.02,
-                "hold_displacement": 5e-3}
+#: bench times the impact, not the deposition): at rest meaning KE < 1e-5 of the potential
+#: energy scale and surface speeds below 2 cm/s, the undamped hold allowing 5e-3 d of creep
+#: in 0.1 s.
+BED_SETTINGS = {"kinetic_tolerance": 1e-5, "max_speed": 0.02, "hold_displacement": 5e-3}
 
 
 def _parse(argv):

@@ -27,11 +27,13 @@ def test_a_small_bed_settles_inside_its_box(bed_and_reports):
     assert all(np.all(np.abs(w[:, :2]) <= 0.5 + tol) and w[:, 2].min() >= -tol for w in world)
     assert 0.2 < bed.packing_fraction < 0.7
     names = [s["stage"] for s in bed.stages]
-    assert names[:3] == ["fall", "settle", "stiffen"] and names[-1] == "hold"
-    assert bed.stages[-1]["stiffness_scale"] == 0.01 and bed.stages[1]["stiffness_scale"] == 1e-3
+    poured = names.index("settle")
+    assert poured >= 2 and names[:poured] == ["fall", "land"] * (poured // 2)     # waves: fall, then land
+    assert names[poured:poured + 3] == ["settle", "stiffen", "relax"] and names[-1] == "hold"
+    assert bed.stages[-1]["stiffness_scale"] == 0.01 and bed.stages[poured]["stiffness_scale"] == 1e-3
     assert bed.stages[-1]["displacement"] <= rockfrag.bed.DEPOSIT_DEFAULTS["hold_displacement"] * 0.2
-    assert all(s["kinetic_ratio"] <= 1e-6 and s["max_speed"] <= 5e-3 for s in bed.stages if s["stage"] != "fall"
-               and s["stage"] != "hold")
+    assert all(s["kinetic_ratio"] <= 1e-6 and s["max_speed"] <= 5e-3 for s in bed.stages
+               if s["stage"] in ("settle", "relax"))
     assert reports and {"stage", "time", "steps", "kinetic_ratio", "max_speed"} <= set(reports[-1])
 
 

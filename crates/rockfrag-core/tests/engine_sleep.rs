@@ -45,3 +45,33 @@ fn an_impact_wakes_the_pile() {
     println!("asleep before the impact {before}/{ROCKS}, 0.1 s after {after}/{}", ROCKS + 1);
     assert!(before >= ROCKS - 2 && after < before - 5 && frozen > ROCKS, "{frozen} frozen contacts");
 }
+
+#[test]
+fn a_sleeper_whose_support_goes_away_wakes_and_falls() {
+    // Cube A rests on cube B on the floor, both asleep; B is removed: A's only contact is gone,
+    // its forces no longer balance its weight, so it must wake and fall freely (½ g t²) instead
+    // of hanging in the air until something fast touches it.
+    let mut w = World::new(Vec3::new(0.0, 0.0, -9.81));
+    let m = w.add_material(material(0.38, 0.59, 1e-3)).unwrap();
+    w.add_box(2.0, 2.0, 2.0, m);
+    let b = w.add_body(body(cuboid(0.2, 0.2, 0.2), m, Vec3::new(0.0, 0.0, 0.1), Vec3::ZERO)).unwrap();
+    let a = w.add_body(body(cuboid(0.2, 0.2, 0.2), m, Vec3::new(0.0, 0.0, 0.3), Vec3::ZERO)).unwrap();
+    w.set_numerical_damping(50.0);
+    w.step((0.5 / w.dt()) as usize).unwrap();
+    w.set_numerical_damping(0.0);
+    w.set_asleep(a, true).unwrap();
+    w.set_asleep(b, true).unwrap();
+    w.step(10).unwrap();
+    let ia = w.body_index(a).unwrap();
+    assert!(w.asleep_flags()[ia], "a resting sleeper stays asleep while its support is there");
+    let z0 = w.positions()[ia].z;
+    w.remove_body(b).unwrap();
+    let t = 0.1;
+    let steps = (t / w.dt()).round() as usize;
+    w.step(steps).unwrap();
+    let ia = w.body_index(a).unwrap();
+    let fallen = z0 - w.positions()[ia].z;
+    let expected = 0.5 * 9.81 * (steps as f64 * w.dt()).powi(2);
+    println!("fallen {fallen:.6} m in {:.4} s, free fall {expected:.6} m", steps as f64 * w.dt());
+    assert!(!w.asleep_flags()[ia] && (fallen - expected).abs() < 0.02 * expected, "fallen {fallen}, expected {expected}");
+}

@@ -69,13 +69,15 @@ fn whole(what: &str, value: f64) -> PyResult<usize> {
 
 fn deposit_settings(overrides: &Bound<'_, PyDict>) -> PyResult<DepositSettings> {
     let mut s = DepositSettings::default();
-    let mut check_every = s.check_every as f64;
+    let (mut check_every, mut wave_layers) = (s.check_every as f64, s.wave_layers as f64);
     apply_overrides(
         "deposit",
         overrides,
         &mut [
             ("soft_stiffness_scale", &mut s.soft_stiffness_scale),
-            ("stiffening_factor", &mut s.stiffening_factor),
+            ("wave_layers", &mut wave_layers),
+            ("wave_settle_time", &mut s.wave_settle_time),
+            ("stiffen_time", &mut s.stiffen_time),
             ("damping", &mut s.damping),
             ("stiffen_damping", &mut s.stiffen_damping),
             ("time_step_safety", &mut s.time_step_safety),
@@ -89,6 +91,7 @@ fn deposit_settings(overrides: &Bound<'_, PyDict>) -> PyResult<DepositSettings> 
         ],
     )?;
     s.check_every = whole("deposit.check_every", check_every)?;
+    s.wave_layers = whole("deposit.wave_layers", wave_layers)?;
     s.validate().map_err(value_error)?;
     Ok(s)
 }
@@ -199,7 +202,9 @@ fn deposit_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let s = DepositSettings::default();
     let d = PyDict::new(py);
     d.set_item("soft_stiffness_scale", s.soft_stiffness_scale)?;
-    d.set_item("stiffening_factor", s.stiffening_factor)?;
+    d.set_item("wave_layers", s.wave_layers)?;
+    d.set_item("wave_settle_time", s.wave_settle_time)?;
+    d.set_item("stiffen_time", s.stiffen_time)?;
     d.set_item("damping", s.damping)?;
     d.set_item("stiffen_damping", s.stiffen_damping)?;
     d.set_item("time_step_safety", s.time_step_safety)?;

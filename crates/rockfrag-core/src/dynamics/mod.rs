@@ -11,6 +11,7 @@ pub mod timings;
 pub mod wall;
 pub mod world;
 mod world_forces;
+mod world_material;
 mod world_step;
 
 pub use body::{BodyDesc, BodyId};

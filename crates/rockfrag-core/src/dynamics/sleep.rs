@@ -3,8 +3,15 @@
 //! energy is booked as numerical dissipation) and it is not integrated. Contacts between two
 //! bodies that are asleep or fixed are frozen with their forces kept. A sleeping body wakes
 //! when an awake body moving faster than `wake_speed` touches it (above `speed`, so that the
-//! slight jitter of a resting neighbour does not keep a bed awake). This is how the part of a bed that
-//! an impact never reaches costs nothing.
+//! slight jitter of a resting neighbour does not keep a bed awake), or when the forces on it no
+//! longer balance: |F + m g| > [`UNBALANCED_WAKE`]·m g or |τ| > [`UNBALANCED_WAKE`]·m g r (a contact
+//! under it opened, or a neighbour leans on it), so that no sleeper is left hanging in the air
+//! when its support moves away slowly. This is how the part of a bed that an impact never
+//! reaches costs nothing.
+
+/// Fraction of its weight (and of its weight times its bounding radius, for torques) by which
+/// the forces on a sleeping body may be out of balance before it wakes.
+pub const UNBALANCED_WAKE: f64 = 0.5;
 
 /// Sleep settings.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -161,7 +161,7 @@ impl World {
         &self.materials
     }
 
-    fn check_material(&self, index: usize) -> Result<(), EngineError> {
+    pub(super) fn check_material(&self, index: usize) -> Result<(), EngineError> {
         if index < self.materials.len() {
             Ok(())
         } else {
@@ -275,7 +275,7 @@ impl World {
     }
 
     /// Recompute the stability bound (see `time_step`) and the automatic dt.
-    fn update_bound(&mut self) {
+    pub(super) fn update_bound(&mut self) {
         let b = &self.bodies;
         let restitution = self.materials.iter().map(|m| m.restitution).fold(1.0, f64::min);
         let max_kp = b.stiffnesses.iter().copied().fold(0.0, f64::max);

@@ -5,6 +5,7 @@
 use super::body::Bodies;
 use super::error::EngineError;
 use super::parallel::each_mut;
+use super::sleep::UNBALANCED_WAKE;
 use super::world::{EnergyPartition, World};
 use crate::contact::history::{Contactee, PairState};
 use crate::contact::narrow_phase::{NarrowPhase, Placed};
@@ -185,6 +186,20 @@ impl World {
                         b.asleep[sleeper] = false;
                         b.quiet_time[sleeper] = 0.0;
                     }
+                }
+            }
+        }
+        // A sleeper whose support went away (a contact opened under it) or that is pushed
+        // off balance wakes: see `sleep::UNBALANCED_WAKE`.
+        let g = self.gravity.length();
+        for i in 0..b.len() {
+            if b.asleep[i] {
+                let weight = b.masses[i] * g;
+                let unbalanced = (b.forces[i] + b.masses[i] * self.gravity).length() > UNBALANCED_WAKE * weight
+                    || b.torques[i].length() > UNBALANCED_WAKE * weight * b.radii[i];
+                if unbalanced {
+                    b.asleep[i] = false;
+                    b.quiet_time[i] = 0.0;
                 }
             }
         }

@@ -33,13 +33,7 @@ impl World {
         }
         let h = self.dt;
         let t0 = Instant::now();
-        if self.pairs_dirty || !self.forces_valid {
-            self.rebuild_pairs();
-            self.compute_forces(0.0)?;
-            // Bodies are only added through a structural change, so this re-evaluation is
-            // their first: from now on they are ordinary bodies.
-            self.bodies.newborn.iter_mut().for_each(|n| *n = false);
-        }
+        self.refresh_forces()?;
         let t1 = Instant::now();
         self.kick(0.5 * h);
         self.drift(h);
@@ -60,6 +54,18 @@ impl World {
         tm.narrow_phase += narrow;
         tm.laws += laws;
         tm.integration += (t2 - t1).as_secs_f64() + (t5 - t4).as_secs_f64();
+        Ok(())
+    }
+
+    /// After a structural change, rebuild the pairs and evaluate the forces at the current
+    /// state (without moving). Bodies are only added through a structural change, so this
+    /// re-evaluation is their first: from then on they are ordinary bodies.
+    pub(super) fn refresh_forces(&mut self) -> Result<(), EngineError> {
+        if self.pairs_dirty || !self.forces_valid {
+            self.rebuild_pairs();
+            self.compute_forces(0.0)?;
+            self.bodies.newborn.iter_mut().for_each(|n| *n = false);
+        }
         Ok(())
     }
 

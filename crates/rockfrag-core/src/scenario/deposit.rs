@@ -1,36 +1,42 @@
 //! Bed deposition (spec §1.2): N rocks of size d dropped into a box and run until at rest.
 //!
 //! How it is made fast (each step is a setting of [`DepositSettings`]):
-//! 1. Compact start: the rocks' bounding spheres sit on a body-centred cubic lattice
-//!    ([`super::lattice`]) with a small clearance, 1/√2 of the height of a cubic stack, each
-//!    jittered inside its free space (no overlap, no symmetric columns).
+//! 1. Compact start, poured in waves: the rocks' bounding spheres sit on a body-centred cubic
+//!    lattice ([`super::lattice`]) spanning the box, with a small clearance, each jittered
+//!    inside its free space (no overlap, no symmetric columns). The lattice is poured
+//!    `wave_layers` layers at a time: each wave is moved down to just above the pile, falls
+//!    undamped until its highest rock could have landed (t = √(2 Δz / g)) and is damped for
+//!    `wave_settle_time` before the next one comes. No rock falls more than a wave's height (a
+//!    2000-rock lattice is ≈ 14 m tall, a wave of 4 layers ≈ 0.9 m), and the settled part of the
+//!    pile sleeps (the engine's sleeping), so a step costs what the awake rocks cost.
 //! 2. Soft springs while only bed rocks exist: the rocks fall and settle with the stiffness
 //!    scale f_s,soft (default 1e-3). The stable step dt = c·√(m/K) grows as 1/√f_s, so 1e-3
 //!    gives a ≈ 30× larger step than f_s = 1. The impact energy of a collision does not depend
 //!    on stiffness (spec §3); only the final overlaps do, and those are redone in step 4.
-//! 3. Temporary numerical damping: undamped free fall until the highest rock could have
-//!    reached the floor (t = √(2 z_top / g)), then the engine's mass-proportional damping
-//!    (rate c = 20/s: kinetic energy decays as exp(−2ct), 1e-6 in 0.35 s) drains the energy
-//!    left in the pile. The energy it removes is booked by the engine's energy
-//!    balance (reported per stage); it is switched off before the bed is returned, so it is
-//!    never active during an impact. A damped bed creeps at v ≤ F_unbalanced/(m·c) and
-//!    could pass the speed test unbalanced, so the last stage ends with a "hold": the bed is
-//!    rebuilt at rest in a fresh world (no contact history, exactly as a loaded bed file),
-//!    damping and sleeping off, and no rock may move more than `hold_displacement` (5e-3 d)
-//!    in `hold_time` (0.1 s); if one does, the bed is damped again ("relax") and the hold
-//!    retried, up to 3 times. The bed returned is the state a hold started from and passed
+//! 3. Temporary numerical damping, switched off before the bed is returned (never active during
+//!    an impact), with the energy it removes booked by the engine's energy balance (reported per
+//!    stage): mass-proportional damping c = `damping` (v and L decay as exp(−c t)) after each
+//!    wave's fall and while the pile settles (a Cundall-type local damping, α|F| against the
+//!    motion, was tried and kept the pile rattling: KE/PE 3e-4 after 2.8 s against 9e-6 without
+//!    it, 300 rocks). A damped bed creeps at v ≤ F_unbalanced/(m·c)
+//!    and could pass the speed test unbalanced, so the deposition ends with a "hold": the bed
+//!    is rebuilt at rest in a fresh world (no contact history, exactly as a loaded bed file),
+//!    damping and sleeping off, and no rock may move more than `hold_displacement` (5e-3 d) in
+//!    `hold_time` (0.1 s); if one does, the bed is damped again ("relax") and the hold retried,
+//!    up to 3 times. The bed returned is the state a hold started from and passed
 //!    (`Deposit::held`), or after 3 failed holds the last relaxed state, with `held = false`
 //!    and the holds' displacements in the stage reports: polyhedral contacts are not exactly
 //!    conservative (the contact point and normal jump between faces), so an undamped pile can
 //!    slowly gain energy; callers warn about it instead of losing the deposition.
-//! 4. Stiffening: the bed is rebuilt with f_s multiplied by `stiffening_factor` (default 10)
-//!    and relaxed (damped) until at rest, repeatedly, until the material's own f_s: the
-//!    overlaps shrink to those of the final stiffness without a violent jump.
-//! 5. The last stage, at the material's f_s, is elastic (ε = 1, so K_nu = K_nl): its contact
-//!    forces are then those of the loading line, F = K·δ, which is what a new simulation
-//!    rebuilds from the overlaps when the bed is loaded (the bed file keeps no contact
-//!    history), so a loaded bed starts in equilibrium instead of jumping. When the soft f_s
-//!    already is the material's, this is an extra elastic stage at the same f_s.
+//! 4. Stiffening by a ramp, in the same world: f_s = f_s,soft·(f_s/f_s,soft)^(t/T) over
+//!    T = `stiffen_time`, updated every `check_every` steps (`World::set_material`), damped,
+//!    then relaxed until at rest. The overlaps shrink to those of the final stiffness a little
+//!    at a time; a sudden jump (the soft overlaps carrying 10–100× their force at once) blows a
+//!    soft pile apart, and its rocks take seconds to fall back through the voids.
+//! 5. The ramp and all that follows are elastic (ε = 1, so K_nu = K_nl): the contact forces
+//!    are then those of the loading line, F = K·δ, which is what a new simulation rebuilds from
+//!    the overlaps when the bed is loaded (the bed file keeps no contact history), so a loaded
+//!    bed starts in equilibrium instead of jumping.
 //!
 //! At rest means: kinetic energy ≤ `kinetic_tolerance` × the bed's potential energy scale
 //! Σ m_i g z_i, and the largest surface speed |v_i| + |ω_i| r_i ≤ `max_speed` (spec §1.2).
@@ -44,6 +50,7 @@ use crate::math::{Rot3, Vec3};
 use crate::rng::stream;
 use rand::RngExt;
 use std::f64::consts::TAU;
+use std::ops::Range;
 use std::time::Instant;
 
 /// Holds tried before the deposition returns a bed that did not stay still undamped.
@@ -77,8 +84,12 @@ pub struct BedSpec {
 pub struct DepositSettings {
     /// Stiffness scale f_s while the rocks fall and first settle (≤ the material's).
     pub soft_stiffness_scale: f64,
-    /// Factor by which f_s grows from one stiffening stage to the next (> 1).
-    pub stiffening_factor: f64,
+    /// Lattice layers poured together as one wave (≥ 1; more than the lattice has: one wave).
+    pub wave_layers: usize,
+    /// Damped time each wave gets after its fall before the next wave comes (s).
+    pub wave_settle_time: f64,
+    /// Duration of the stiffness ramp from the soft f_s to the material's (s).
+    pub stiffen_time: f64,
     /// Rate c (1/s) of the engine's temporary mass-proportional damping while the fallen rocks
     /// settle (v and L decay as exp(−c t); a rock sliding into place creeps at most at g/c).
     pub damping: f64,
@@ -110,7 +121,9 @@ impl Default for DepositSettings {
     fn default() -> Self {
         DepositSettings {
             soft_stiffness_scale: 1e-3,
-            stiffening_factor: 10.0,
+            wave_layers: 4,
+            wave_settle_time: 0.1,
+            stiffen_time: 0.2,
             damping: 10.0,
             stiffen_damping: 20.0,
             time_step_safety: 0.2,
@@ -130,7 +143,9 @@ impl DepositSettings {
     pub fn validate(&self) -> Result<(), String> {
         let checks = [
             ("soft_stiffness_scale", self.soft_stiffness_scale, self.soft_stiffness_scale > 0.0 && self.soft_stiffness_scale <= 1.0, "in (0, 1]"),
-            ("stiffening_factor", self.stiffening_factor, self.stiffening_factor > 1.0, "> 1"),
+            ("wave_layers", self.wave_layers as f64, self.wave_layers >= 1, ">= 1"),
+            ("wave_settle_time", self.wave_settle_time, self.wave_settle_time >= 0.0, ">= 0 s"),
+            ("stiffen_time", self.stiffen_time, self.stiffen_time >= 0.0, ">= 0 s"),
             ("damping", self.damping, self.damping >= 0.0, ">= 0 1/s"),
             ("stiffen_damping", self.stiffen_damping, self.stiffen_damping >= 0.0, ">= 0 1/s"),
             ("time_step_safety", self.time_step_safety, self.time_step_safety > 0.0 && self.time_step_safety <= 1.0, "in (0, 1]"),
@@ -214,41 +229,30 @@ pub fn deposit_bed(spec: &BedSpec, settings: &DepositSettings, progress: Progres
     validate_spec(spec)?;
     settings.validate()?;
     let start = initial_rocks(spec, settings)?;
-    let mut rocks = start.rocks;
-    let mut velocities = vec![(Vec3::ZERO, Vec3::ZERO); rocks.len()];
-    let radii: Vec<f64> = rocks.iter().map(|r| r.shape.bounding_radius()).collect();
+    let radii: Vec<f64> = start.rocks.iter().map(|r| r.shape.bounding_radius()).collect();
     let target = spec.material.stiffness_scale;
     let soft = settings.soft_stiffness_scale.min(target);
-    let mut stages = Vec::new();
-    let mut steps = 0u64;
-    // (stage, f_s, elastic): fall and settle soft, stiffen up to the target, the last one elastic.
-    let mut plan = vec![("settle", soft, soft == target)];
-    let mut f = soft;
-    while f < target {
-        f = (f * settings.stiffening_factor).min(target);
-        plan.push(("stiffen", f, f == target));
-    }
-    if soft == target {
-        plan[0].2 = false;
-        plan.push(("stiffen", target, true));
-    }
-    let last = plan.len() - 1;
-    let mut held = false;
-    for (k, (name, stiffness, elastic)) in plan.into_iter().enumerate() {
-        let mut world = build_world(spec, stiffness / target, elastic, start.wall_height, &rocks, &velocities, settings)?;
-        let mut stage = StageRun { world: &mut world, radii: &radii, g: spec.gravity, stiffness, steps: &mut steps };
-        if stages.is_empty() {
-            let fall_time = (2.0 * start.top / spec.gravity).sqrt();
-            stages.push(stage.run("fall", settings, progress, &mut |m| m.time >= fall_time)?);
-        }
-        stage.world.set_numerical_damping(if name == "settle" { settings.damping } else { settings.stiffen_damping });
-        stages.push(stage.run(name, settings, progress, &mut |m| m.at_rest)?);
-        rocks = read_rocks(&world)?;
-        velocities = world.velocities().iter().copied().zip(world.angular_velocities().iter().copied()).collect();
-        if k == last {
-            held = hold(spec, settings, start.wall_height, stiffness, &radii, &mut rocks, &mut stages, &mut steps, progress)?;
-        }
-    }
+    let (mut stages, mut steps) = (Vec::new(), 0u64);
+    let mut world = build_world(spec, soft / target, false, start.wall_height, &[], &[], settings)?;
+    let mut stage = StageRun { world: &mut world, radii: &radii, g: spec.gravity, stiffness: soft, steps: &mut steps };
+    stage.pour(spec, settings, &start, &mut stages, progress)?;
+    stage.world.set_numerical_damping(settings.damping);
+    stages.push(stage.run("settle", settings, progress, None, &mut |m| m.at_rest)?);
+    // The ramp: elastic contacts, f_s = soft · (target/soft)^(t/T) updated every check, damped.
+    let elastic = |m: &Material, f: f64| Material { stiffness_scale: m.stiffness_scale * f / target, restitution: 1.0, ..m.clone() };
+    let mut ramp = |world: &mut World, t: f64| -> Result<(), String> {
+        let f = soft * (target / soft).powf((t / settings.stiffen_time).min(1.0));
+        world.set_material(ROCK_MATERIAL, elastic(&spec.material, f)).map_err(|e| e.to_string())?;
+        world.set_material(WALL_MATERIAL, elastic(&spec.wall_material, f)).map_err(|e| e.to_string())
+    };
+    ramp(&mut *stage.world, 0.0)?;
+    stage.world.set_numerical_damping(settings.stiffen_damping);
+    stage.stiffness = target;
+    stages.push(stage.run("stiffen", settings, progress, Some(&mut ramp), &mut |m| m.time >= settings.stiffen_time)?);
+    ramp(&mut *stage.world, settings.stiffen_time)?;
+    stages.push(stage.run("relax", settings, progress, None, &mut |m| m.at_rest)?);
+    let mut rocks = read_rocks(&world)?;
+    let held = hold(spec, settings, start.wall_height, target, &radii, &mut rocks, &mut stages, &mut steps, progress)?;
     let bed = Bed { length: spec.length, width: spec.width, particle_size: spec.particle_size, rocks };
     Ok(Deposit { bed, stages, held })
 }
@@ -279,14 +283,14 @@ fn hold(
         let mut world = build_world(spec, soften, true, wall_height, rocks, &at_rest, settings)?;
         world.set_sleep(SleepSettings { enabled: false, ..world.sleep_settings() });
         let mut stage = StageRun { world: &mut world, radii, g: spec.gravity, stiffness, steps: &mut *steps };
-        let report = stage.run("hold", settings, progress, &mut |m| m.displacement > creep || m.time >= duration)?;
+        let report = stage.run("hold", settings, progress, None, &mut |m| m.displacement > creep || m.time >= duration)?;
         let held = report.displacement <= creep;
         stages.push(report);
         if held {
             return Ok(true);
         }
         stage.world.set_numerical_damping(settings.stiffen_damping);
-        stages.push(stage.run("relax", settings, progress, &mut |m| m.at_rest)?);
+        stages.push(stage.run("relax", settings, progress, None, &mut |m| m.at_rest)?);
         *rocks = read_rocks(&world)?;
     }
     Ok(false)
@@ -311,8 +315,13 @@ fn validate_spec(spec: &BedSpec) -> Result<(), String> {
 
 /// The rocks on their start lattice, the top of the highest one and the wall height.
 struct Start {
+    /// The rocks at their lattice places, lowest layer first.
     rocks: Vec<BedRock>,
-    top: f64,
+    /// Index ranges of `rocks` poured together: `wave_layers` lattice layers each.
+    waves: Vec<Range<usize>>,
+    /// Lattice spacing: the largest bounding diameter with the clearance (m).
+    spacing: f64,
+    /// Height given to the box walls (m).
     wall_height: f64,
 }
 
@@ -343,8 +352,21 @@ fn initial_rocks(spec: &BedSpec, settings: &DepositSettings) -> Result<Start, St
             BedRock { shape: shape.translated(-centroid), position: site + jitter * half, orientation }
         })
         .collect();
+    // Sites of one lattice layer share their z exactly; a wave starts at every
+    // `wave_layers`-th change of z.
+    let mut waves: Vec<Range<usize>> = Vec::new();
+    let mut layers = 0;
+    for i in 0..sites.len() {
+        if i == 0 || sites[i].z != sites[i - 1].z {
+            if layers % settings.wave_layers == 0 {
+                waves.push(i..i);
+            }
+            layers += 1;
+        }
+        waves.last_mut().expect("a wave starts at site 0").end = i + 1;
+    }
     let top = sites.iter().map(|p| p.z).fold(0.0, f64::max) + 0.5 * spacing;
-    Ok(Start { rocks, top, wall_height: top + spacing })
+    Ok(Start { rocks, waves, spacing, wall_height: top + spacing })
 }
 
 /// Uniformly distributed rotation (Shoemake 1992, "Uniform random rotations", Graphics Gems III).
@@ -353,6 +375,10 @@ fn uniform_rotation(rng: &mut impl rand::Rng) -> Rot3 {
     let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
     Rot3::from_xyzw(a * (TAU * u2).sin(), a * (TAU * u2).cos(), b * (TAU * u3).sin(), b * (TAU * u3).cos())
 }
+
+/// Material indices in a deposition world.
+const ROCK_MATERIAL: usize = 0;
+const WALL_MATERIAL: usize = 1;
 
 /// A world with the box and the rocks, both materials' stiffness scales multiplied by `soften`
 /// and, if `elastic`, their restitution set to 1.
@@ -371,26 +397,21 @@ fn build_world(
         restitution: if elastic { 1.0 } else { m.restitution },
         ..m.clone()
     };
-    let (rock_material, wall_material) = (stage_material(&spec.material), stage_material(&spec.wall_material));
-    let rock = world.add_material(rock_material).map_err(|e| e.to_string())?;
-    let wall = world.add_material(wall_material).map_err(|e| e.to_string())?;
-    world.add_box(spec.length, spec.width, wall_height, wall);
-    for (r, &(velocity, angular_velocity)) in rocks.iter().zip(velocities) {
-        world
-            .add_body(BodyDesc {
-                shape: r.shape.clone(),
-                material: rock,
-                position: r.position,
-                orientation: r.orientation,
-                velocity,
-                angular_velocity,
-                fixed: false,
-                breakable: false,
-            })
-            .map_err(|e| e.to_string())?;
+    for m in [&spec.material, &spec.wall_material] {
+        world.add_material(stage_material(m)).map_err(|e| e.to_string())?;
+    }
+    world.add_box(spec.length, spec.width, wall_height, WALL_MATERIAL);
+    for (r, &v) in rocks.iter().zip(velocities) {
+        add_rock(&mut world, r, v, ROCK_MATERIAL)?;
     }
     world.set_time_step(TimeStep::Auto { safety: settings.time_step_safety }).map_err(|e| e.to_string())?;
     Ok(world)
+}
+
+/// Add bed rock `r` with (velocity, angular velocity) `v`.
+fn add_rock(world: &mut World, r: &BedRock, (velocity, angular_velocity): (Vec3, Vec3), material: usize) -> Result<(), String> {
+    let desc = BodyDesc { shape: r.shape.clone(), material, position: r.position, orientation: r.orientation, velocity, angular_velocity, fixed: false, breakable: false };
+    world.add_body(desc).map(|_| ()).map_err(|e| e.to_string())
 }
 
 /// The rocks' shapes and poses as the world holds them, in insertion order.
@@ -418,6 +439,9 @@ struct Measures {
     displacement: f64,
 }
 
+/// Called before each block of steps of a stage with the world and the stage time (s).
+type Ramp<'a> = dyn FnMut(&mut World, f64) -> Result<(), String> + 'a;
+
 /// One stage of stepping a world until a condition holds.
 struct StageRun<'a> {
     world: &'a mut World,
@@ -428,12 +452,38 @@ struct StageRun<'a> {
 }
 
 impl StageRun<'_> {
-    /// Step in blocks of `check_every` until `done(at_rest, stage_time)`.
+    /// Pour the rocks in waves (module documentation, 1): each wave's lattice layers are moved
+    /// down to just above the pile, added, fall undamped until their highest rock could have
+    /// landed, and are damped for `wave_settle_time` before the next wave comes.
+    fn pour(&mut self, spec: &BedSpec, settings: &DepositSettings, start: &Start, stages: &mut Vec<StageReport>, progress: Progress) -> Result<(), String> {
+        let gap = settings.clearance * start.spacing;
+        for (k, wave) in start.waves.iter().enumerate() {
+            let rocks = &start.rocks[wave.clone()];
+            let bottom = rocks.iter().map(|r| r.position.z).fold(f64::INFINITY, f64::min) - 0.5 * start.spacing;
+            let top_of_wave = rocks.iter().map(|r| r.position.z).fold(0.0, f64::max) + 0.5 * start.spacing;
+            let pile = self.world.positions().iter().zip(self.radii).map(|(p, r)| p.z + r).fold(0.0, f64::max);
+            let shift = if k == 0 { 0.0 } else { pile + gap - bottom };
+            for r in rocks {
+                let moved = BedRock { position: r.position + Vec3::Z * shift, ..r.clone() };
+                add_rock(self.world, &moved, (Vec3::ZERO, Vec3::ZERO), ROCK_MATERIAL)?;
+            }
+            let fall_time = (2.0 * (top_of_wave + shift - pile) / spec.gravity).sqrt();
+            self.world.set_numerical_damping(0.0);
+            stages.push(self.run("fall", settings, progress, None, &mut |m| m.time >= fall_time)?);
+            self.world.set_numerical_damping(settings.damping);
+            stages.push(self.run("land", settings, progress, None, &mut |m| m.time >= settings.wave_settle_time)?);
+        }
+        Ok(())
+    }
+
+    /// Step in blocks of `check_every` until `done(at_rest, stage_time)`, calling
+    /// `before_block(world, stage_time)` before each block.
     fn run(
         &mut self,
         stage: &'static str,
         settings: &DepositSettings,
         progress: Progress,
+        mut before_block: Option<&mut Ramp>,
         done: &mut dyn FnMut(&Measures) -> bool,
     ) -> Result<StageReport, String> {
         let clock = Instant::now();
@@ -441,6 +491,9 @@ impl StageRun<'_> {
         let damped0 = damping_energy(self.world);
         let start = self.world.positions().to_vec();
         loop {
+            if let Some(hook) = before_block.as_mut() {
+                hook(self.world, self.world.time() - t0)?;
+            }
             self.world.step(settings.check_every).map_err(|e| e.to_string())?;
             *self.steps += settings.check_every as u64;
             let time = self.world.time() - t0;
@@ -521,8 +574,8 @@ mod tests {
     fn bad_settings_and_specs_are_named() {
         let mut s = DepositSettings::default();
         assert!(s.validate().is_ok());
-        s.stiffening_factor = 1.0;
-        assert!(s.validate().unwrap_err().contains("stiffening_factor"));
+        s.wave_layers = 0;
+        assert!(s.validate().unwrap_err().contains("wave_layers"));
         let spec = BedSpec {
             count: 0,
             particle_size: 0.2,

@@ -6,6 +6,9 @@
 //! and vertical offset h, at distance √(s²/2 + h²) = s for h = s/√2: the same clearance as a
 //! simple cubic lattice in 1/√2 of its height, so the rocks start lower and settle sooner.
 //! With `nx` or `ny` = 1 there is no B layer and the layers are stacked at h = s.
+//! The grid is stretched to span the box (outer A sites touch the side walls): the horizontal
+//! spacings s_x = (length − s)/(nx − 1) ≥ s and s_y ≥ s only lengthen every neighbour distance,
+//! and no gap is left along the walls for the pile's edge to collapse into later.
 use crate::math::Vec3;
 
 /// Sites of the lattice for `count` spheres of diameter `spacing` above the floor z = 0 of the
@@ -23,6 +26,8 @@ pub fn bcc_sites(count: usize, spacing: f64, length: f64, width: f64) -> Result<
     }
     let bcc = nx > 1 && ny > 1;
     let layer_height = if bcc { spacing / std::f64::consts::SQRT_2 } else { spacing };
+    let stretched = |n: usize, side: f64| if n > 1 { (side - spacing) / (n - 1) as f64 } else { spacing };
+    let (sx, sy) = (stretched(nx, length), stretched(ny, width));
     let mut sites = Vec::with_capacity(count);
     let mut layer = 0usize;
     while sites.len() < count {
@@ -31,8 +36,8 @@ pub fn bcc_sites(count: usize, spacing: f64, length: f64, width: f64) -> Result<
         for j in 0..my {
             for i in 0..mx {
                 if sites.len() < count {
-                    let x = (i as f64 - 0.5 * (mx - 1) as f64) * spacing;
-                    let y = (j as f64 - 0.5 * (my - 1) as f64) * spacing;
+                    let x = (i as f64 - 0.5 * (mx - 1) as f64) * sx;
+                    let y = (j as f64 - 0.5 * (my - 1) as f64) * sy;
                     sites.push(Vec3::new(x, y, z));
                 }
             }
@@ -59,8 +64,14 @@ mod tests {
                 nearest = nearest.min(a.distance(*b));
             }
         }
-        // BCC: the closest pairs are exactly one spacing apart (A-B neighbours), none closer.
-        assert!((nearest - s).abs() < 1e-12, "nearest pair {nearest}");
+        // BCC on the stretched grid (s_x = 1.7/5, s_y = 1.3/4): the closest pairs are the A-B
+        // neighbours, √((s_x/2)² + (s_y/2)² + s²/2) apart, none closer than one spacing.
+        let expected = ((0.34f64 / 2.0).powi(2) + (0.325f64 / 2.0).powi(2) + s * s / 2.0).sqrt();
+        assert!(nearest >= s && (nearest - expected).abs() < 1e-12, "nearest pair {nearest}");
+        // The outer A sites touch the side walls.
+        let reach_x = sites.iter().map(|p| p.x.abs()).fold(0.0, f64::max) + 0.5 * s;
+        let reach_y = sites.iter().map(|p| p.y.abs()).fold(0.0, f64::max) + 0.5 * s;
+        assert!((reach_x - 0.5 * l).abs() < 1e-12 && (reach_y - 0.5 * w).abs() < 1e-12);
         // 6 x 5 = 30 sites in an A layer, 5 x 4 = 20 in a B layer: 200 sites = 4 A + 4 B layers.
         let top = sites.iter().map(|p| p.z).fold(0.0, f64::max);
         assert!((top - (0.5 * s + 7.0 * s / std::f64::consts::SQRT_2)).abs() < 1e-12);
