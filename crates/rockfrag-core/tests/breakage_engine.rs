@@ -142,3 +142,22 @@ fn probe_probability_matches_ordinary_runs() {
     assert!(mean_p > 0.05 && mean_p < 0.95, "choose a speed with an informative P: {mean_p}");
     assert!((freq - mean_p).abs() <= 3.0 * sigma);
 }
+
+#[test]
+fn a_breakage_into_one_piece_leaves_it_unbreakable() {
+    // With a minimum fragment size of 0.99 d every child is absorbed: the "fragment" is the
+    // parent again. It must not break into itself at each later step of the same loading.
+    let settings = BreakageSettings { seed: 7, energy_partition: EnergyPartition::Full, min_fragment_fraction: 0.99, ..Default::default() };
+    let (mut sim, ids) = drops(vec![cube(0.02); 50], 13.4, settings);
+    sim.run(6e-4).unwrap();
+    let events = sim.breakage.as_ref().unwrap().events();
+    assert!(!events.is_empty(), "some of the 50 cubes break at 13.4 m/s");
+    let world = &sim.world;
+    for e in events {
+        assert!(ids.contains(&e.parent_id), "only the original cubes break, not their one-piece fragments: {e:?}");
+        assert_eq!(e.fragment_ids.len(), 1);
+        let k = world.body_index(e.fragment_ids[0]).unwrap();
+        assert!(!world.breakable_flags()[k]);
+    }
+    println!("{} of 50 cubes broke into one piece each", events.len());
+}

@@ -209,6 +209,13 @@ impl BreakageModel {
             })
             .collect();
         let new_ids = world.replace_body(id, parts)?;
+        if let ([only], 0.0) = (new_ids.as_slice(), split.fines_volume) {
+            // Every child the progeny curve asked for was below the minimum fragment size and
+            // absorbed: the one fragment is the parent again. It would "break" into itself at
+            // every later loading (a larger t10 only makes the children finer), so it is not
+            // breakable any more; the event is kept (the breakage decision was made).
+            world.set_breakable(*only, false)?;
+        }
         for &k in &new_ids {
             let mut damage = Damage::for_body(self.settings.seed, k);
             damage.e_cum = self.settings.inherit_damage * state.damage.e_cum;
