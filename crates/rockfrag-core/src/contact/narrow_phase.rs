@@ -45,6 +45,9 @@ pub struct PairCache {
     /// how far the bodies' points can have moved (|v| + |ω| r) dt and skips the pair while it
     /// stays positive.
     pub clearance: f64,
+    /// Whether the last evaluation found the bodies overlapping (then the cached axis is the
+    /// contact normal, which cannot separate them, and its test is skipped).
+    pub touching: bool,
 }
 
 /// Contact detection between convex bodies and against planes.

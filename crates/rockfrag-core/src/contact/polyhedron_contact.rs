@@ -56,7 +56,7 @@ fn gap_along(a: Placed, b: Placed, n: Vec3) -> f64 {
 
 /// Contact between a and b (see the module doc).
 pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option<ContactGeometry> {
-    if cache.axis != Vec3::ZERO {
+    if cache.axis != Vec3::ZERO && !cache.touching {
         let gap = gap_along(a, b, cache.axis);
         if gap > 0.0 {
             cache.clearance = gap;
@@ -64,6 +64,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
         }
     }
     cache.clearance = 0.0;
+    cache.touching = false;
     let pose_a = Pose3::from_parts(a.position, a.orientation);
     let pose_b = Pose3::from_parts(b.position, b.orientation);
     let pos12 = pose_a.inv_mul(&pose_b);
@@ -80,6 +81,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
             }
             let witness_mid = pose_a * ((p1 + p2) * 0.5);
             let point = clipped_centre(a, b, normal).unwrap_or(witness_mid);
+            cache.touching = true;
             Some(ContactGeometry { normal, overlap, point, force_factor: 1.0 })
         }
         GJKResult::NoIntersection(dir) => {
