@@ -173,7 +173,7 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
     cache_dir : path, optional
         Keep the settled bed in ``cache_dir/bed-<key>.npz`` and reuse it when it exists.
     progress : callable, optional
-        Called with a dict (stage, stiffness_scale, time, steps, kinetic_ratio, max_speed)
+        Called with a dict (stage, stiffness_scale, time, steps, kinetic_ratio, max_speed, rocks, asleep)
         every ``check_every`` steps; raising in it aborts the deposition.
 
     Returns

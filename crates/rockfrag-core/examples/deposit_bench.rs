@@ -47,7 +47,7 @@ fn main() {
         deposit_bed(&spec, &settings, &mut |p| {
             if p.steps >= last + 5000 {
                 last = p.steps;
-                eprintln!("  {:8} f_s {:.1e} t {:7.3} s steps {:7} KE/PE {:.2e} vmax {:.2e} m/s ({:.0} s)", p.stage, p.stiffness_scale, p.time, p.steps, p.kinetic_ratio, p.max_speed, clock.elapsed().as_secs_f64());
+                eprintln!("  {:8} f_s {:.1e} t {:7.3} s steps {:7} KE/PE {:.2e} vmax {:.2e} m/s asleep {}/{} ({:.0} s)", p.stage, p.stiffness_scale, p.time, p.steps, p.kinetic_ratio, p.max_speed, p.asleep, p.rocks, clock.elapsed().as_secs_f64());
             }
             Ok(())
         })

@@ -104,6 +104,8 @@ fn progress_dict<'py>(py: Python<'py>, p: &DepositProgress) -> PyResult<Bound<'p
     d.set_item("steps", p.steps)?;
     d.set_item("kinetic_ratio", p.kinetic_ratio)?;
     d.set_item("max_speed", p.max_speed)?;
+    d.set_item("rocks", p.rocks)?;
+    d.set_item("asleep", p.asleep)?;
     Ok(d)
 }
 

@@ -181,6 +181,10 @@ pub struct DepositProgress {
     pub kinetic_ratio: f64,
     /// Largest surface speed (m/s).
     pub max_speed: f64,
+    /// Rocks in the world.
+    pub rocks: usize,
+    /// How many of them sleep (the engine's sleeping).
+    pub asleep: usize,
 }
 
 /// What one stage did.
@@ -498,7 +502,8 @@ impl StageRun<'_> {
             *self.steps += settings.check_every as u64;
             let time = self.world.time() - t0;
             let (kinetic_ratio, max_speed) = rest_measures(self.world, self.radii, self.g);
-            progress(&DepositProgress { stage, stiffness_scale: self.stiffness, time, steps: *self.steps, kinetic_ratio, max_speed })?;
+            let (rocks, asleep) = (self.world.body_count(), self.world.asleep_flags().iter().filter(|&&a| a).count());
+            progress(&DepositProgress { stage, stiffness_scale: self.stiffness, time, steps: *self.steps, kinetic_ratio, max_speed, rocks, asleep })?;
             let at_rest = kinetic_ratio <= settings.kinetic_tolerance && max_speed <= settings.max_speed;
             let displacement = self.world.positions().iter().zip(&start).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
             if done(&Measures { at_rest, time, displacement }) {
