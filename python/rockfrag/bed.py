@@ -167,7 +167,7 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
         Rock shape parameters (spec §2; the keys of ``rockfrag_core::geometry::RockParams``).
     settings : dict, optional
         Deposition settings (keys of ``DepositSettings``: soft_stiffness_scale, wave_layers,
-        wave_settle_time, stiffen_time, damping, stiffen_damping, time_step_safety,
+        wave_settle_time, stiffen_time, damping, contact_damping, stiffen_damping, time_step_safety,
         kinetic_tolerance, max_speed, clearance, hold_time, hold_displacement, check_every,
         max_stage_time).
     cache_dir : path, optional

@@ -18,6 +18,7 @@ fn main() {
         match key {
             "soft_stiffness_scale" => settings.soft_stiffness_scale = v,
             "damping" => settings.damping = v,
+            "contact_damping" => settings.contact_damping = v,
             "stiffen_damping" => settings.stiffen_damping = v,
             "stiffen_time" => settings.stiffen_time = v,
             "wave_layers" => settings.wave_layers = v as usize,

@@ -79,6 +79,7 @@ fn deposit_settings(overrides: &Bound<'_, PyDict>) -> PyResult<DepositSettings> 
             ("wave_settle_time", &mut s.wave_settle_time),
             ("stiffen_time", &mut s.stiffen_time),
             ("damping", &mut s.damping),
+            ("contact_damping", &mut s.contact_damping),
             ("stiffen_damping", &mut s.stiffen_damping),
             ("time_step_safety", &mut s.time_step_safety),
             ("kinetic_tolerance", &mut s.kinetic_tolerance),
@@ -208,6 +209,7 @@ fn deposit_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("wave_settle_time", s.wave_settle_time)?;
     d.set_item("stiffen_time", s.stiffen_time)?;
     d.set_item("damping", s.damping)?;
+    d.set_item("contact_damping", s.contact_damping)?;
     d.set_item("stiffen_damping", s.stiffen_damping)?;
     d.set_item("time_step_safety", s.time_step_safety)?;
     d.set_item("kinetic_tolerance", s.kinetic_tolerance)?;

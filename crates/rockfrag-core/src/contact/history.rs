@@ -51,6 +51,8 @@ pub struct PairState {
     pub dissipated_normal: f64,
     /// Friction dissipation of the last evaluation (J).
     pub dissipated_friction: f64,
+    /// Energy removed by the temporary contact damping over the last step (J).
+    pub dissipated_damping: f64,
     /// Elastic energy the contact was born with when a newborn body already overlapped at its
     /// first evaluation (J; 0 otherwise).
     pub adopted: f64,
@@ -83,6 +85,7 @@ impl PairState {
             elastic: 0.0,
             dissipated_normal: 0.0,
             dissipated_friction: 0.0,
+            dissipated_damping: 0.0,
             adopted: 0.0,
             force_a: Vec3::ZERO,
             torque_a: Vec3::ZERO,

@@ -84,6 +84,8 @@ pub struct World {
     pub(super) tangential_ratio: f64,
     pub(super) partition: EnergyPartition,
     pub(super) damping: f64,
+    /// Damping ratio ζ of the temporary contact damping, see [`World::set_contact_damping`].
+    pub(super) contact_damping: f64,
     pub(super) sleep: SleepSettings,
     pub(super) dissipated_normal: f64,
     pub(super) dissipated_friction: f64,
@@ -138,6 +140,7 @@ impl World {
             tangential_ratio: DEFAULT_TANGENTIAL_RATIO,
             partition: EnergyPartition::default(),
             damping: 0.0,
+            contact_damping: 0.0,
             sleep: SleepSettings::default(),
             dissipated_normal: 0.0,
             dissipated_friction: 0.0,
@@ -553,6 +556,20 @@ impl World {
     pub fn set_numerical_damping(&mut self, c: f64) {
         if c >= 0.0 && c.is_finite() {
             self.damping = c;
+        }
+    }
+
+    /// Temporary viscous contact damping for deposition only, as the damping ratio ζ in [0, 1]
+    /// of each contact's spring (Cundall & Strack 1979): a force −η v_rel at the contact point,
+    /// η = 2 ζ √(m* K_nl), m* = m_a m_b/(m_a + m_b) (m_a against a wall), the normal part limited
+    /// so that the contact never pulls. Unlike mass-proportional damping it damps the contact
+    /// vibrations (a damping ratio c/(2ω) of under 1 % at ω = √(K/m) for c = 10/s) and leaves
+    /// free fall alone; a linear spring with it rebounds with ε = exp(−π ζ/√(1 − ζ²)). The
+    /// energy it removes is booked as numerical dissipation. 0 switches it off; values outside
+    /// [0, 1] are ignored.
+    pub fn set_contact_damping(&mut self, zeta: f64) {
+        if (0.0..=1.0).contains(&zeta) {
+            self.contact_damping = zeta;
         }
     }
 

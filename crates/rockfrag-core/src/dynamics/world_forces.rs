@@ -10,7 +10,7 @@ use super::world::{EnergyPartition, World};
 use crate::contact::history::{Contactee, PairState};
 use crate::contact::narrow_phase::{NarrowPhase, Placed};
 use crate::contact::normal_law::walton_braun;
-use crate::contact::pair_law::{pair_law, particle_stiffness};
+use crate::contact::pair_law::{pair_law, particle_stiffness, PairLaw};
 use crate::contact::tangential_law::coulomb_spring;
 use crate::material::Material;
 use crate::math::Vec3;
@@ -25,6 +25,8 @@ struct LawContext<'a> {
     partition: EnergyPartition,
     /// Time over which velocities turn into tangential displacement (0: re-evaluation).
     dt: f64,
+    /// Damping ratio of the temporary contact damping (0: off).
+    contact_damping: f64,
 }
 
 fn placed(b: &Bodies, i: usize) -> Placed<'_> {
@@ -109,12 +111,35 @@ fn apply_laws(cx: &LawContext, p: &mut PairState) {
     p.adopted = if adopt { p.elastic } else { 0.0 };
     p.dissipated_normal = normal.dissipated;
     p.dissipated_friction = tangential.dissipated;
-    p.force_a = -g.normal * normal_force + tangential.force;
+    let damping = contact_damping(cx, p, &law, normal_force, g.normal, relative);
+    p.dissipated_damping = -damping.dot(relative) * cx.dt;
+    p.force_a = -g.normal * normal_force + tangential.force + damping;
     p.torque_a = (g.point - b.positions[ia]).cross(p.force_a);
     p.torque_b = match p.b {
         Contactee::Body(_) => (g.point - b.positions[ib]).cross(-p.force_a),
         Contactee::Wall(_) => Vec3::ZERO,
     };
+}
+
+/// The temporary contact damping force on body a (see `World::set_contact_damping`): −η v_rel
+/// with η = 2 ζ √(m* K_nl), its normal part at most the spring's normal force (no pull).
+fn contact_damping(cx: &LawContext, p: &PairState, law: &PairLaw, normal_force: f64, normal: Vec3, relative: Vec3) -> Vec3 {
+    if cx.contact_damping == 0.0 {
+        return Vec3::ZERO;
+    }
+    let b = cx.bodies;
+    let mass = match p.b {
+        Contactee::Body(_) => b.masses[p.ia] * b.masses[p.ib] / (b.masses[p.ia] + b.masses[p.ib]),
+        Contactee::Wall(_) => b.masses[p.ia],
+    };
+    let force = -relative * (2.0 * cx.contact_damping * (mass * law.normal.loading).sqrt());
+    // Along −normal the force on a pushes it away from b; a negative push would pull.
+    let push = -force.dot(normal);
+    if push < -normal_force {
+        force + normal * (push + normal_force)
+    } else {
+        force
+    }
 }
 
 impl World {
@@ -140,7 +165,7 @@ impl World {
             }
         });
         let t1 = Instant::now();
-        let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, dt };
+        let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, dt, contact_damping: self.contact_damping };
         for list in [&mut self.pairs, &mut self.wall_pairs] {
             each_mut(list, |_, p| {
                 if active(cx.bodies, p) {
@@ -170,6 +195,7 @@ impl World {
             if b.moves(ia) || is_body && b.moves(ib) {
                 self.dissipated_normal += p.dissipated_normal;
                 self.dissipated_friction += p.dissipated_friction;
+                self.dissipated_numerical += p.dissipated_damping;
             }
             if b.newborn[ia] || is_body && b.newborn[ib] {
                 self.restructured -= p.adopted;

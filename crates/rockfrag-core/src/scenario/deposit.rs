@@ -7,8 +7,9 @@
 //!    `wave_layers` layers at a time: each wave is moved down to just above the pile, falls
 //!    undamped until its highest rock could have landed (t = √(2 Δz / g)) and is damped for
 //!    `wave_settle_time` before the next one comes. No rock falls more than a wave's height (a
-//!    2000-rock lattice is ≈ 14 m tall, a wave of 4 layers ≈ 0.9 m), and the settled part of the
-//!    pile sleeps (the engine's sleeping), so a step costs what the awake rocks cost.
+//!    2000-rock lattice is ≈ 14 m tall, a wave of 4 layers ≈ 0.9 m). The pile under the waves
+//!    does not sleep, though (measured: 0 of 244–488 rocks asleep while 1000 rocks are poured),
+//!    so a step costs what the whole pile costs.
 //! 2. Soft springs while only bed rocks exist: the rocks fall and settle with the stiffness
 //!    scale f_s,soft (default 1e-3). The stable step dt = c·√(m/K) grows as 1/√f_s, so 1e-3
 //!    gives a ≈ 30× larger step than f_s = 1. The impact energy of a collision does not depend
@@ -16,9 +17,16 @@
 //! 3. Temporary numerical damping, switched off before the bed is returned (never active during
 //!    an impact), with the energy it removes booked by the engine's energy balance (reported per
 //!    stage): mass-proportional damping c = `damping` (v and L decay as exp(−c t)) after each
-//!    wave's fall and while the pile settles (a Cundall-type local damping, α|F| against the
-//!    motion, was tried and kept the pile rattling: KE/PE 3e-4 after 2.8 s against 9e-6 without
-//!    it, 300 rocks). A damped bed creeps at v ≤ F_unbalanced/(m·c)
+//!    wave's fall and while the pile settles, and optionally viscous contact damping
+//!    (`contact_damping`, off by default, see there). A Cundall-type local damping, α|F|
+//!    against the motion, was tried and kept the pile rattling (KE/PE 3e-4 after 2.8 s against
+//!    9e-6 without it, 300 rocks). What keeps a pile from resting is measured in two-rock
+//!    stacks: with friction 0.59 a rock leaning on another and on the floor still moves at
+//!    3–7 mm/s after 3 s at c = 10/s and gains 1.6e-3 J/s undamped, while without friction
+//!    the same drops end side by side on the floor and rest at ≤ 1e-5 m/s: a rock resting on
+//!    a fixed rock by one frictional contact can gain 2e-2 J/s (with the EPA witness point as
+//!    the contact point too, and more with ε = 1): the contact forces, acting at a point and
+//!    along a normal that move as the rock rocks, are not conservative. A damped bed creeps at v ≤ F_unbalanced/(m·c)
 //!    and could pass the speed test unbalanced, so the deposition ends with a "hold": the bed
 //!    is rebuilt at rest in a fresh world (no contact history, exactly as a loaded bed file),
 //!    damping and sleeping off, and no rock may move more than `hold_displacement` (5e-3 d) in
@@ -93,6 +101,12 @@ pub struct DepositSettings {
     /// Rate c (1/s) of the engine's temporary mass-proportional damping while the fallen rocks
     /// settle (v and L decay as exp(−c t); a rock sliding into place creeps at most at g/c).
     pub damping: f64,
+    /// Damping ratio ζ in [0, 1] of the temporary contact damping in every stage but the hold
+    /// (`World::set_contact_damping`): it damps the contact vibrations, which mass-proportional
+    /// damping barely touches, and does not brake free fall. Off by default: on the 300-rock
+    /// test bed ζ = 0.3 let more rocks sleep while settling but made the deposition slower
+    /// (257 s and not done, against 168 s without it; with c = 2/s: 196 s, and no hold passed).
+    pub contact_damping: f64,
     /// Damping rate (1/s) in the stiffening stages, where only elastic vibration is left.
     pub stiffen_damping: f64,
     /// Safety factor c of the automatic time step dt = c·√(m_min / K_max).
@@ -125,6 +139,7 @@ impl Default for DepositSettings {
             wave_settle_time: 0.1,
             stiffen_time: 0.2,
             damping: 10.0,
+            contact_damping: 0.0,
             stiffen_damping: 20.0,
             time_step_safety: 0.2,
             kinetic_tolerance: 1e-6,
@@ -147,6 +162,7 @@ impl DepositSettings {
             ("wave_settle_time", self.wave_settle_time, self.wave_settle_time >= 0.0, ">= 0 s"),
             ("stiffen_time", self.stiffen_time, self.stiffen_time >= 0.0, ">= 0 s"),
             ("damping", self.damping, self.damping >= 0.0, ">= 0 1/s"),
+            ("contact_damping", self.contact_damping, (0.0..=1.0).contains(&self.contact_damping), "in [0, 1]"),
             ("stiffen_damping", self.stiffen_damping, self.stiffen_damping >= 0.0, ">= 0 1/s"),
             ("time_step_safety", self.time_step_safety, self.time_step_safety > 0.0 && self.time_step_safety <= 1.0, "in (0, 1]"),
             ("kinetic_tolerance", self.kinetic_tolerance, self.kinetic_tolerance > 0.0, "> 0"),
@@ -238,6 +254,7 @@ pub fn deposit_bed(spec: &BedSpec, settings: &DepositSettings, progress: Progres
     let soft = settings.soft_stiffness_scale.min(target);
     let (mut stages, mut steps) = (Vec::new(), 0u64);
     let mut world = build_world(spec, soft / target, false, start.wall_height, &[], &[], settings)?;
+    world.set_contact_damping(settings.contact_damping);
     let mut stage = StageRun { world: &mut world, radii: &radii, g: spec.gravity, stiffness: soft, steps: &mut steps };
     stage.pour(spec, settings, &start, &mut stages, progress)?;
     stage.world.set_numerical_damping(settings.damping);
@@ -294,6 +311,7 @@ fn hold(
             return Ok(true);
         }
         stage.world.set_numerical_damping(settings.stiffen_damping);
+        stage.world.set_contact_damping(settings.contact_damping);
         stages.push(stage.run("relax", settings, progress, None, &mut |m| m.at_rest)?);
         *rocks = read_rocks(&world)?;
     }
