@@ -1,9 +1,10 @@
 """Rock beds (spec §1.2): deposit N rocks under gravity until at rest, save, load and reuse.
 
 ``deposit_bed(count, particle_size, length, width, material, seed)`` runs the Rust deposition
-(``rockfrag_core::scenario::deposit_bed``: compact BCC start, soft springs and a larger step
-while only bed rocks exist, temporary numerical damping switched off before the bed is
-returned, stiffening to the material's own stiffness scale). With ``cache_dir`` the settled bed
+(``rockfrag_core::scenario::deposit_bed``: a BCC lattice spanning the box poured in waves,
+soft springs and a larger step while only bed rocks exist, temporary numerical damping switched
+off before the bed is returned, an elastic ramp of the stiffness to the material's own, an
+undamped hold test). With ``cache_dir`` the settled bed
 is kept in ``cache_dir/bed-<key>.npz``, the key being a hash of every input, and reused.
 """
 from __future__ import annotations
