@@ -2,7 +2,8 @@
 //! the rest measures at its end, and the bed's height and packing fraction.
 //!
 //! `cargo run --release -p rockfrag-core --example deposit_bench -- [rocks] [box side m] [f_s] [threads]`
-//! (defaults 2000, 2.0, 0.1, 1) [setting=value ...]: ore rocks of d = 0.2 m, steel walls, seed 1,
+//! (defaults 300, 2.0, 1e-3, 1: the bed of `tests/scenario_bed.rs`, about 3 min; the
+//! impact benchmark's bed is `2000 2.0 0.1`, which does not yet settle in usable time) [setting=value ...]: ore rocks of d = 0.2 m, steel walls, seed 1,
 //! `DepositSettings` defaults unless overridden (e.g. `damping=5 wave_layers=6`). The last line is one JSON object.
 use rockfrag_core::geometry::RockParams;
 use rockfrag_core::material::Material;
@@ -29,7 +30,7 @@ fn main() {
         }
     }
     let arg = |k: usize, default: f64| args.get(k).and_then(|a| a.parse().ok()).unwrap_or(default);
-    let (count, side, stiffness, threads) = (arg(0, 2000.0) as usize, arg(1, 2.0), arg(2, 0.1), arg(3, 1.0) as usize);
+    let (count, side, stiffness, threads) = (arg(0, 300.0) as usize, arg(1, 2.0), arg(2, 1e-3), arg(3, 1.0) as usize);
     let spec = BedSpec {
         count,
         particle_size: 0.2,
