@@ -1,10 +1,12 @@
 //! Times the bed deposition (spec §1.2) and prints each stage: steps, simulated and wall time,
 //! the rest measures at its end, and the bed's height and packing fraction.
 //!
-//! `cargo run --release -p rockfrag-core --example deposit_bench -- [rocks] [box side m] [f_s] [threads]`
-//! (defaults 300, 2.0, 1e-3, 1: the bed of `tests/scenario_bed.rs`, about 3 min; the
-//! impact benchmark's bed is `2000 2.0 0.1`, which does not yet settle in usable time) [setting=value ...]: ore rocks of d = 0.2 m, steel walls, seed 1,
-//! `DepositSettings` defaults unless overridden (e.g. `damping=5 wave_layers=6`). The last line is one JSON object.
+//! `cargo run --release -p rockfrag-core --example deposit_bench -- [rocks] [box side m] [f_s] [threads] [setting=value ...]`
+//!
+//! Defaults 300, 2.0, 1e-3, 1: the bed of `tests/scenario_bed.rs`, about 3 min. The impact
+//! benchmark's bed is `2000 2.0 0.1`, which does not yet settle in usable time. Ore rocks of
+//! d = 0.2 m, steel walls, seed 1, `DepositSettings` defaults unless overridden (e.g.
+//! `damping=5 wave_layers=6`). The last line is one JSON object.
 use rockfrag_core::geometry::RockParams;
 use rockfrag_core::material::Material;
 use rockfrag_core::scenario::{deposit_bed, BedSpec, DepositSettings};
