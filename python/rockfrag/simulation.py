@@ -132,6 +132,34 @@ class Simulation:
         self._sim.sleep = bool(enabled)
 
     @property
+    def numerical_damping(self) -> float:
+        """Temporary mass-proportional damping rate c (1/s), for deposition only: v and L decay
+        as exp(-c t); the energy removed is booked as ``dissipated_numerical``. 0 by default."""
+        return self._sim.numerical_damping
+
+    @numerical_damping.setter
+    def numerical_damping(self, c: float) -> None:
+        self._sim.numerical_damping = float(c)
+
+    @property
+    def contact_damping(self) -> float:
+        """Temporary viscous contact damping ratio ζ in [0, 1], for deposition only: a force
+        -η v_rel at each contact, η = 2 ζ sqrt(m* K), that never pulls; a linear spring with it
+        rebounds with the restitution of a spring-dashpot. Booked as ``dissipated_numerical``.
+        0 by default."""
+        return self._sim.contact_damping
+
+    @contact_damping.setter
+    def contact_damping(self, zeta: float) -> None:
+        self._sim.contact_damping = float(zeta)
+
+    def replace_material(self, old: Material, new: Material) -> None:
+        """Give every body and wall of material ``old`` the material ``new`` while the
+        simulation runs (e.g. a stiffness ramp): the particle stiffnesses, the time step and the
+        forces follow, and the change of stored spring energy is booked as ``restructured``."""
+        self._sim.replace_material(old, new)
+
+    @property
     def time(self) -> float:
         """Simulated time, s."""
         return self._sim.time

@@ -136,6 +136,48 @@ impl PySimulation {
         self.sim.world.set_sleep(SleepSettings { enabled, ..settings });
     }
 
+    /// Temporary mass-proportional damping rate c (1/s, >= 0), for deposition only.
+    #[getter]
+    fn get_numerical_damping(&self) -> f64 {
+        self.sim.world.damping().0
+    }
+
+    #[setter]
+    fn set_numerical_damping(&mut self, c: f64) -> PyResult<()> {
+        if !(c >= 0.0 && c.is_finite()) {
+            return Err(PyValueError::new_err(format!("numerical_damping = {c} is not allowed: must be >= 0 (1/s)")));
+        }
+        self.sim.world.set_numerical_damping(c);
+        Ok(())
+    }
+
+    /// Temporary viscous contact damping ratio ζ in [0, 1], for deposition only.
+    #[getter]
+    fn get_contact_damping(&self) -> f64 {
+        self.sim.world.damping().1
+    }
+
+    #[setter]
+    fn set_contact_damping(&mut self, zeta: f64) -> PyResult<()> {
+        if !(0.0..=1.0).contains(&zeta) {
+            return Err(PyValueError::new_err(format!("contact_damping = {zeta} is not allowed: must be in [0, 1]")));
+        }
+        self.sim.world.set_contact_damping(zeta);
+        Ok(())
+    }
+
+    /// Give every body and wall of material `old` the material `new` (the engine's
+    /// `set_material`: stiffness, time step and forces follow; the change of stored spring
+    /// energy is booked as `restructured`).
+    fn replace_material(&mut self, old: &PyMaterial, new: &PyMaterial) -> PyResult<()> {
+        let Some(i) = self.materials.iter().position(|m| *m == old.inner) else {
+            return Err(PyValueError::new_err("replace_material: the old material is not used in this simulation"));
+        };
+        self.sim.world.set_material(i, new.inner.clone()).map_err(value_error)?;
+        self.materials[i] = new.inner.clone();
+        Ok(())
+    }
+
     #[getter]
     fn time(&self) -> f64 {
         self.sim.world.time()

@@ -573,6 +573,11 @@ impl World {
         }
     }
 
+    /// The mass-proportional damping rate c (1/s) and the contact damping ratio ζ now.
+    pub fn damping(&self) -> (f64, f64) {
+        (self.damping, self.contact_damping)
+    }
+
     /// Tangential-to-normal stiffness ratio r_K (default 0.5).
     pub fn set_tangential_ratio(&mut self, r: f64) -> Result<(), EngineError> {
         if !(r > 0.0 && r.is_finite()) {
