@@ -117,12 +117,13 @@ def remove_stale_temporaries(runs_dir: Path) -> list[Path]:
 
 
 def _owner_alive(pid: int, tmp: Path) -> bool:
-    """Whether process ``pid`` still runs and is the one that created ``tmp``.
+    """Whether process ``pid`` still runs and is the one that wrote ``tmp``.
 
     A killed worker stays a zombie until its parent or init reaps it (in a container whose init
     does not reap, for good) and answers ``kill(pid, 0)``; a reaped PID may be reused by a new
-    process. On Linux both are read from ``/proc/<pid>/stat`` (state, field 3; start time in
-    clock ticks after boot, field 22; proc(5)); elsewhere only the signal test is made.
+    process, one started after the folder last changed (its mtime). On Linux both are read from
+    ``/proc/<pid>/stat`` (state, field 3; start time in clock ticks after boot, field 22;
+    proc(5)); elsewhere only the signal test is made.
     """
     try:
         os.kill(pid, 0)

@@ -169,4 +169,10 @@ impl Bodies {
     pub fn moves(&self, i: usize) -> bool {
         !self.fixed[i] && !self.asleep[i]
     }
+
+    /// Wake body i (it is integrated again and its quiet time restarts).
+    pub fn wake(&mut self, i: usize) {
+        self.asleep[i] = false;
+        self.quiet_time[i] = 0.0;
+    }
 }

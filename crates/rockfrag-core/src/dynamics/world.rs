@@ -517,8 +517,7 @@ impl World {
     }
 
     pub(super) fn wake(&mut self, i: usize) {
-        self.bodies.asleep[i] = false;
-        self.bodies.quiet_time[i] = 0.0;
+        self.bodies.wake(i);
     }
 
     /// Zero the velocities of body i, booking its kinetic energy as numerical dissipation.
@@ -564,7 +563,9 @@ impl World {
     /// η = 2 ζ √(m* K_nl), m* = m_a m_b/(m_a + m_b) (m_a against a wall), the normal part limited
     /// so that the contact never pulls. Unlike mass-proportional damping it damps the contact
     /// vibrations (a damping ratio c/(2ω) of under 1 % at ω = √(K/m) for c = 10/s) and leaves
-    /// free fall alone; a linear spring with it rebounds with ε = exp(−π ζ/√(1 − ζ²)). The
+    /// free fall alone; a linear spring with it rebounds with ε = exp(−β t_end), β = ζ ω₀,
+    /// ω = ω₀ √(1 − ζ²), ω t_end = π − atan(2βω/(ω² − β²)) (the contact ends when the force
+    /// reaches zero; Schwager & Pöschel 2007). The
     /// energy it removes is booked as numerical dissipation. 0 switches it off; values outside
     /// [0, 1] are ignored.
     pub fn set_contact_damping(&mut self, zeta: f64) {

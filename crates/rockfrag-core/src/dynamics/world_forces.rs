@@ -209,8 +209,7 @@ impl World {
                 add_loading(b, ib, g.point, p.share_b * p.loading_work);
                 for (mover, sleeper) in [(ia, ib), (ib, ia)] {
                     if b.asleep[sleeper] && b.moves(mover) && (b.velocities[mover].length() > wake_speed || b.angular_velocities[mover].length() * b.radii[mover] > wake_speed) {
-                        b.asleep[sleeper] = false;
-                        b.quiet_time[sleeper] = 0.0;
+                        b.wake(sleeper);
                     }
                 }
             }
@@ -224,8 +223,7 @@ impl World {
                 let unbalanced = (b.forces[i] + b.masses[i] * self.gravity).length() > UNBALANCED_WAKE * weight
                     || b.torques[i].length() > UNBALANCED_WAKE * weight * b.radii[i];
                 if unbalanced {
-                    b.asleep[i] = false;
-                    b.quiet_time[i] = 0.0;
+                    b.wake(i);
                 }
             }
         }

@@ -23,9 +23,7 @@ impl World {
             if b.materials[i] == index {
                 b.stiffnesses[i] = particle_stiffness(&m, b.sizes[i]);
             }
-        }
-        for i in 0..b.len() {
-            self.wake(i);
+            b.wake(i);
         }
         self.materials[index] = m;
         self.update_bound();

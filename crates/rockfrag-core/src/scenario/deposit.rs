@@ -253,7 +253,7 @@ pub fn deposit_bed(spec: &BedSpec, settings: &DepositSettings, progress: Progres
     let target = spec.material.stiffness_scale;
     let soft = settings.soft_stiffness_scale.min(target);
     let (mut stages, mut steps) = (Vec::new(), 0u64);
-    let mut world = build_world(spec, soft / target, false, start.wall_height, &[], &[], settings)?;
+    let mut world = build_world(spec, soft / target, false, start.wall_height, &[], settings)?;
     world.set_contact_damping(settings.contact_damping);
     let mut stage = StageRun { world: &mut world, radii: &radii, g: spec.gravity, stiffness: soft, steps: &mut steps };
     stage.pour(spec, settings, &start, &mut stages, progress)?;
@@ -273,7 +273,7 @@ pub fn deposit_bed(spec: &BedSpec, settings: &DepositSettings, progress: Progres
     ramp(&mut *stage.world, settings.stiffen_time)?;
     stages.push(stage.run("relax", settings, progress, None, &mut |m| m.at_rest)?);
     let mut rocks = read_rocks(&world)?;
-    let held = hold(spec, settings, start.wall_height, target, &radii, &mut rocks, &mut stages, &mut steps, progress)?;
+    let held = hold(spec, settings, start.wall_height, &radii, &mut rocks, &mut stages, &mut steps, progress)?;
     let bed = Bed { length: spec.length, width: spec.width, particle_size: spec.particle_size, rocks };
     Ok(Deposit { bed, stages, held })
 }
@@ -290,18 +290,16 @@ fn hold(
     spec: &BedSpec,
     settings: &DepositSettings,
     wall_height: f64,
-    stiffness: f64,
     radii: &[f64],
     rocks: &mut Vec<BedRock>,
     stages: &mut Vec<StageReport>,
     steps: &mut u64,
     progress: Progress,
 ) -> Result<bool, String> {
-    let soften = stiffness / spec.material.stiffness_scale;
+    let stiffness = spec.material.stiffness_scale;
     let (duration, creep) = (settings.hold_time, settings.hold_displacement * spec.particle_size);
-    let at_rest = vec![(Vec3::ZERO, Vec3::ZERO); rocks.len()];
     for _ in 0..MAX_HOLD_ATTEMPTS {
-        let mut world = build_world(spec, soften, true, wall_height, rocks, &at_rest, settings)?;
+        let mut world = build_world(spec, 1.0, true, wall_height, rocks, settings)?;
         world.set_sleep(SleepSettings { enabled: false, ..world.sleep_settings() });
         let mut stage = StageRun { world: &mut world, radii, g: spec.gravity, stiffness, steps: &mut *steps };
         let report = stage.run("hold", settings, progress, None, &mut |m| m.displacement > creep || m.time >= duration)?;
@@ -410,7 +408,6 @@ fn build_world(
     elastic: bool,
     wall_height: f64,
     rocks: &[BedRock],
-    velocities: &[(Vec3, Vec3)],
     settings: &DepositSettings,
 ) -> Result<World, String> {
     let mut world = World::new(Vec3::new(0.0, 0.0, -spec.gravity));
@@ -423,16 +420,16 @@ fn build_world(
         world.add_material(stage_material(m)).map_err(|e| e.to_string())?;
     }
     world.add_box(spec.length, spec.width, wall_height, WALL_MATERIAL);
-    for (r, &v) in rocks.iter().zip(velocities) {
-        add_rock(&mut world, r, v, ROCK_MATERIAL)?;
+    for r in rocks {
+        add_rock(&mut world, r)?;
     }
     world.set_time_step(TimeStep::Auto { safety: settings.time_step_safety }).map_err(|e| e.to_string())?;
     Ok(world)
 }
 
-/// Add bed rock `r` with (velocity, angular velocity) `v`.
-fn add_rock(world: &mut World, r: &BedRock, (velocity, angular_velocity): (Vec3, Vec3), material: usize) -> Result<(), String> {
-    let desc = BodyDesc { shape: r.shape.clone(), material, position: r.position, orientation: r.orientation, velocity, angular_velocity, fixed: false, breakable: false };
+/// Add bed rock `r`, at rest, of the rock material.
+fn add_rock(world: &mut World, r: &BedRock) -> Result<(), String> {
+    let desc = BodyDesc { orientation: r.orientation, ..BodyDesc::new(r.shape.clone(), ROCK_MATERIAL, r.position) };
     world.add_body(desc).map(|_| ()).map_err(|e| e.to_string())
 }
 
@@ -462,7 +459,7 @@ struct Measures {
 }
 
 /// Called before each block of steps of a stage with the world and the stage time (s).
-type Ramp<'a> = dyn FnMut(&mut World, f64) -> Result<(), String> + 'a;
+type BeforeBlock<'a> = dyn FnMut(&mut World, f64) -> Result<(), String> + 'a;
 
 /// One stage of stepping a world until a condition holds.
 struct StageRun<'a> {
@@ -487,7 +484,7 @@ impl StageRun<'_> {
             let shift = if k == 0 { 0.0 } else { pile + gap - bottom };
             for r in rocks {
                 let moved = BedRock { position: r.position + Vec3::Z * shift, ..r.clone() };
-                add_rock(self.world, &moved, (Vec3::ZERO, Vec3::ZERO), ROCK_MATERIAL)?;
+                add_rock(self.world, &moved)?;
             }
             let fall_time = (2.0 * (top_of_wave + shift - pile) / spec.gravity).sqrt();
             self.world.set_numerical_damping(0.0);
@@ -505,7 +502,7 @@ impl StageRun<'_> {
         stage: &'static str,
         settings: &DepositSettings,
         progress: Progress,
-        mut before_block: Option<&mut Ramp>,
+        mut before_block: Option<&mut BeforeBlock>,
         done: &mut dyn FnMut(&Measures) -> bool,
     ) -> Result<StageReport, String> {
         let clock = Instant::now();
