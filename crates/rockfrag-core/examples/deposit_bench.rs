@@ -6,7 +6,7 @@
 //! Defaults 300, 2.0, 1e-3, 1: the bed of `tests/scenario_bed.rs`, about 3 min. The impact
 //! benchmark's bed is `2000 2.0 0.1`, which does not yet settle in usable time. Ore rocks of
 //! d = 0.2 m, steel walls, seed 1, `DepositSettings` defaults unless overridden (e.g.
-//! `damping=5 wave_layers=6`). The last line is one JSON object.
+//! `damping=5 wave_layers=6`; `seed=N` changes the seed). The last line is one JSON object.
 use rockfrag_core::geometry::RockParams;
 use rockfrag_core::material::Material;
 use rockfrag_core::scenario::{deposit_bed, BedSpec, DepositSettings};
@@ -15,6 +15,7 @@ use std::time::Instant;
 fn main() {
     let (overrides, args): (Vec<String>, Vec<String>) = std::env::args().skip(1).partition(|a| a.contains('='));
     let mut settings = DepositSettings::default();
+    let mut seed = 1;
     for o in &overrides {
         let (key, value) = o.split_once('=').expect("key=value");
         let v: f64 = value.parse().unwrap_or_else(|_| panic!("{o}: not a number"));
@@ -28,6 +29,7 @@ fn main() {
             "wave_settle_time" => settings.wave_settle_time = v,
             "kinetic_tolerance" => settings.kinetic_tolerance = v,
             "max_speed" => settings.max_speed = v,
+            "seed" => seed = v as u64,
             _ => panic!("{key}: not a setting of this bench"),
         }
     }
@@ -42,7 +44,7 @@ fn main() {
         wall_material: Material::steel(),
         rock: RockParams::default(),
         gravity: 9.81,
-        seed: 1,
+        seed,
     };
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
     let clock = Instant::now();
