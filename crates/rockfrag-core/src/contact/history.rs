@@ -110,6 +110,33 @@ impl PairState {
     }
 }
 
+/// The part of a body pair's state that the force pass reads for every candidate pair, kept in
+/// its own compact array beside the pairs (24 bytes against a `PairState`'s ~340): most
+/// candidate pairs are apart, and for them the pass reads only this instead of streaming every
+/// pair state through the cache. Measured with `examples/engine_bench` (1 thread): 2000 rocks
+/// with 20721 candidate pairs, 8 of them touching, 2.3e6 -> 7.4e6 particle-steps/s; 500 rocks,
+/// 4519 pairs, 157 touching, 0.93e6 -> 1.1-1.2e6; a 100-rock deposition is bit-identical.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairGate {
+    /// Index of body a.
+    pub ia: u32,
+    /// Index of body b.
+    pub ib: u32,
+    /// A lower bound of the gap between the two bodies (m), 0 if unknown or touching: the
+    /// pair's `PairCache::clearance`, lowered each step by how far the bodies can have moved.
+    pub clearance: f64,
+    /// Whether the narrow phase evaluated the pair this step (if not, it is apart and open, or
+    /// frozen with its forces).
+    pub evaluated: bool,
+}
+
+impl PairGate {
+    /// The gate of `p`.
+    pub fn of(p: &PairState) -> Self {
+        PairGate { ia: p.ia as u32, ib: p.ib as u32, clearance: p.cache.clearance, evaluated: false }
+    }
+}
+
 /// Rebuild `pairs` as the sorted list `keys` ((a id, a index, contactee, b index)), keeping the
 /// state of every pair present in both (both lists sorted by key). `scratch` is reused.
 pub fn merge_pairs(pairs: &mut Vec<PairState>, keys: &[(u64, usize, Contactee, usize)], scratch: &mut Vec<PairState>) {

@@ -1,25 +1,55 @@
 //! Data-parallel loops over bodies or pairs with rayon, sequential below a size where the
 //! thread hand-off costs more than it saves. Each item is computed the same way on any number
 //! of threads, so results are bit-identical for 1 or N threads.
+//!
+//! Two grains: `each_mut`/`each_mut2` for costly items (contact pairs, a narrow phase or a
+//! contact law each), `each_light_mut`/`each_light_mut2` for the few-nanosecond body updates of
+//! the integrator, where a fork-join (a few µs) only pays on thousands of bodies (measured on
+//! 500 rocks: the integration took 70 µs per step on 1 thread and 98 µs on 2 with the pairs'
+//! grain).
 use rayon::prelude::*;
 
-/// Below this many items a loop runs on the calling thread.
+/// Below this many costly items a loop runs on the calling thread.
 pub const PARALLEL_MIN: usize = 256;
+/// Smallest share of costly items a thread takes.
+const CHUNK: usize = 64;
+/// Below this many light items a loop runs on the calling thread.
+pub const LIGHT_PARALLEL_MIN: usize = 4096;
+/// Smallest share of light items a thread takes.
+const LIGHT_CHUNK: usize = 1024;
 
-/// `f(i, &mut a[i])` for every i.
-pub fn each_mut<A: Send>(a: &mut [A], f: impl Fn(usize, &mut A) + Sync + Send) {
-    if a.len() >= PARALLEL_MIN {
-        a.par_iter_mut().with_min_len(64).enumerate().for_each(|(i, x)| f(i, x));
+fn each<A: Send>(a: &mut [A], min: usize, chunk: usize, f: impl Fn(usize, &mut A) + Sync + Send) {
+    if a.len() >= min {
+        a.par_iter_mut().with_min_len(chunk).enumerate().for_each(|(i, x)| f(i, x));
     } else {
         a.iter_mut().enumerate().for_each(|(i, x)| f(i, x));
     }
 }
 
-/// `f(i, &mut a[i], &mut b[i])` for every i (equal lengths).
-pub fn each_mut2<A: Send, B: Send>(a: &mut [A], b: &mut [B], f: impl Fn(usize, &mut A, &mut B) + Sync + Send) {
-    if a.len() >= PARALLEL_MIN {
-        a.par_iter_mut().zip(b.par_iter_mut()).with_min_len(64).enumerate().for_each(|(i, (x, y))| f(i, x, y));
+fn each2<A: Send, B: Send>(a: &mut [A], b: &mut [B], min: usize, chunk: usize, f: impl Fn(usize, &mut A, &mut B) + Sync + Send) {
+    if a.len() >= min {
+        a.par_iter_mut().zip(b.par_iter_mut()).with_min_len(chunk).enumerate().for_each(|(i, (x, y))| f(i, x, y));
     } else {
         a.iter_mut().zip(b.iter_mut()).enumerate().for_each(|(i, (x, y))| f(i, x, y));
     }
+}
+
+/// `f(i, &mut a[i])` for every i (costly items).
+pub fn each_mut<A: Send>(a: &mut [A], f: impl Fn(usize, &mut A) + Sync + Send) {
+    each(a, PARALLEL_MIN, CHUNK, f);
+}
+
+/// `f(i, &mut a[i], &mut b[i])` for every i (equal lengths; costly items).
+pub fn each_mut2<A: Send, B: Send>(a: &mut [A], b: &mut [B], f: impl Fn(usize, &mut A, &mut B) + Sync + Send) {
+    each2(a, b, PARALLEL_MIN, CHUNK, f);
+}
+
+/// `f(i, &mut a[i])` for every i (light items).
+pub fn each_light_mut<A: Send>(a: &mut [A], f: impl Fn(usize, &mut A) + Sync + Send) {
+    each(a, LIGHT_PARALLEL_MIN, LIGHT_CHUNK, f);
+}
+
+/// `f(i, &mut a[i], &mut b[i])` for every i (equal lengths; light items).
+pub fn each_light_mut2<A: Send, B: Send>(a: &mut [A], b: &mut [B], f: impl Fn(usize, &mut A, &mut B) + Sync + Send) {
+    each2(a, b, LIGHT_PARALLEL_MIN, LIGHT_CHUNK, f);
 }

@@ -9,7 +9,7 @@ use super::time_step::{body_bound, TimeStep};
 use super::timings::StepTimings;
 use super::wall::Wall;
 use crate::contact::broad_phase::SweepAndPrune;
-use crate::contact::history::{Contactee, PairState};
+use crate::contact::history::{Contactee, PairGate, PairState};
 use crate::contact::narrow_phase::{ClipNarrowPhase, NarrowPhase};
 use crate::contact::pair_law::{particle_stiffness, DEFAULT_TANGENTIAL_RATIO};
 use crate::contact::shape::ContactShape;
@@ -62,6 +62,8 @@ pub struct World {
     pub(super) walls: Vec<Wall>,
     /// Body-body candidate pairs, sorted by (a id, b id).
     pub(super) pairs: Vec<PairState>,
+    /// `gates[k]` is the compact state of `pairs[k]` that the force pass reads first.
+    pub(super) gates: Vec<PairGate>,
     /// Body-wall candidate pairs, sorted by (body id, wall).
     pub(super) wall_pairs: Vec<PairState>,
     pub(super) scratch_pairs: Vec<PairState>,
@@ -121,6 +123,7 @@ impl World {
             next_id: 0,
             walls: Vec::new(),
             pairs: Vec::new(),
+            gates: Vec::new(),
             wall_pairs: Vec::new(),
             scratch_pairs: Vec::new(),
             candidate_keys: Vec::new(),
@@ -252,6 +255,7 @@ impl World {
     fn after_removal(&mut self, removed: &[BodyId]) {
         let gone = |p: &PairState| removed.contains(&p.a) || matches!(p.b, Contactee::Body(b) if removed.contains(&b));
         self.restructured += self.pairs.iter().chain(&self.wall_pairs).filter(|p| gone(p)).map(|p| p.elastic).sum::<f64>();
+        self.store_gates();
         self.index_of = self.bodies.ids.iter().enumerate().map(|(i, &id)| (id, i)).collect();
         let index_of = &self.index_of;
         let keep = |p: &mut PairState| -> bool {

@@ -1,13 +1,15 @@
 //! The force pass of a step: narrow phase over the candidate pairs (parallel), contact laws
 //! (parallel), then accumulation onto the bodies in pair order (serial, so the sums are the
 //! same on any number of threads). Pairs whose two sides are asleep or fixed are frozen: not
-//! recomputed, their forces kept.
+//! recomputed, their forces kept. A body pair whose gate (`contact::history::PairGate`) shows a
+//! clearance larger than the bodies' reach over the step is apart and open: the three passes
+//! read only its gate.
 use super::body::Bodies;
 use super::error::EngineError;
-use super::parallel::each_mut;
+use super::parallel::{each_light_mut, each_mut, each_mut2};
 use super::sleep::UNBALANCED_WAKE;
 use super::world::{EnergyPartition, World};
-use crate::contact::history::{Contactee, PairState};
+use crate::contact::history::{Contactee, PairGate, PairState};
 use crate::contact::narrow_phase::{NarrowPhase, Placed};
 use crate::contact::normal_law::walton_braun;
 use crate::contact::pair_law::{pair_law, particle_stiffness, PairLaw};
@@ -43,14 +45,15 @@ fn reach_of_motion(b: &Bodies, i: usize, dt: f64) -> f64 {
     (b.velocities[i].length() + b.angular_velocities[i].length() * b.radii[i]) * dt
 }
 
-/// Narrow phase of a body pair; `reach[i]` is [`reach_of_motion`] of body i.
-fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, reach: &[f64]) {
-    let clearance = p.cache.clearance - reach[p.ia] - reach[p.ib];
+/// Narrow phase of a body pair; `reach[i]` is [`reach_of_motion`] of body i. A pair whose
+/// gate clearance stays positive after the bodies' reach is apart and is not read.
+fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, gate: &mut PairGate, reach: &[f64]) {
+    let clearance = gate.clearance - reach[gate.ia as usize] - reach[gate.ib as usize];
     if clearance > 0.0 {
-        p.cache.clearance = clearance;
-        p.geometry = None;
+        gate.clearance = clearance;
         return;
     }
+    gate.evaluated = true;
     let radii = b.radii[p.ia] + b.radii[p.ib];
     let distance = (b.positions[p.ia] - b.positions[p.ib]).length();
     p.geometry = if distance > radii {
@@ -59,6 +62,7 @@ fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, rea
     } else {
         narrow.polyhedra(placed(b, p.ia), placed(b, p.ib), &mut p.cache)
     };
+    gate.clearance = p.cache.clearance;
 }
 
 fn point_velocity(b: &Bodies, i: usize, point: Vec3) -> Vec3 {
@@ -150,11 +154,16 @@ impl World {
         let b = &self.bodies;
         let narrow = &*self.narrow;
         self.reach.resize(b.len(), 0.0);
-        each_mut(&mut self.reach, |i, r| *r = reach_of_motion(b, i, dt));
+        each_light_mut(&mut self.reach, |i, r| *r = reach_of_motion(b, i, dt));
         let reach = &self.reach;
-        each_mut(&mut self.pairs, |_, p| {
-            if active(b, p) {
-                narrow_body_pair(b, narrow, p, reach);
+        if self.gates.len() != self.pairs.len() {
+            self.gates.clear();
+            self.gates.extend(self.pairs.iter().map(PairGate::of));
+        }
+        each_mut2(&mut self.pairs, &mut self.gates, |_, p, gate| {
+            gate.evaluated = false;
+            if b.moves(gate.ia as usize) || b.moves(gate.ib as usize) {
+                narrow_body_pair(b, narrow, p, gate, reach);
             }
         });
         let walls = &self.walls;
@@ -166,13 +175,16 @@ impl World {
         });
         let t1 = Instant::now();
         let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, dt, contact_damping: self.contact_damping };
-        for list in [&mut self.pairs, &mut self.wall_pairs] {
-            each_mut(list, |_, p| {
-                if active(cx.bodies, p) {
-                    apply_laws(&cx, p);
-                }
-            });
-        }
+        each_mut2(&mut self.pairs, &mut self.gates, |_, p, gate| {
+            if gate.evaluated {
+                apply_laws(&cx, p);
+            }
+        });
+        each_mut(&mut self.wall_pairs, |_, p| {
+            if active(cx.bodies, p) {
+                apply_laws(&cx, p);
+            }
+        });
         self.accumulate();
         self.forces_valid = true;
         let t2 = Instant::now();
@@ -188,7 +200,8 @@ impl World {
         b.loading_energies.iter_mut().for_each(|e| *e = 0.0);
         b.peak_contacts.iter_mut().for_each(|p| *p = None);
         let wake_speed = self.sleep.wake_speed;
-        for p in self.pairs.iter().chain(&self.wall_pairs) {
+        let touching = self.pairs.iter().zip(&self.gates).filter(|(_, gate)| gate.clearance <= 0.0).map(|(p, _)| p);
+        for p in touching.chain(&self.wall_pairs) {
             let Some(g) = p.geometry else { continue };
             let (ia, ib) = (p.ia, p.ib);
             let is_body = matches!(p.b, Contactee::Body(_));

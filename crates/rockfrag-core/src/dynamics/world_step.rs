@@ -10,10 +10,10 @@
 //! ```
 //! Tangential displacements use the mid-step velocities, which are exactly those of the drift.
 use super::error::EngineError;
-use super::parallel::{each_mut, each_mut2};
+use super::parallel::{each_light_mut, each_light_mut2};
 use super::rotation::{angular_velocity, free_rotor_step};
 use super::world::World;
-use crate::contact::history::{merge_pairs, Contactee};
+use crate::contact::history::{merge_pairs, Contactee, PairGate};
 use crate::math::Vec3;
 use std::time::Instant;
 
@@ -86,7 +86,7 @@ impl World {
         let moves = |i: usize| !fixed[i] && !asleep[i];
         self.scratch.clear();
         self.scratch.resize(b.len(), 0.0);
-        each_mut2(&mut b.velocities, &mut self.scratch, |i, v, lost| {
+        each_light_mut2(&mut b.velocities, &mut self.scratch, |i, v, lost| {
             if moves(i) {
                 *v += (forces[i] / masses[i] + g) * h;
                 if c > 0.0 {
@@ -96,13 +96,13 @@ impl World {
             }
         });
         let torques = &b.torques;
-        each_mut(&mut b.angular_momenta, |i, l| {
+        each_light_mut(&mut b.angular_momenta, |i, l| {
             if moves(i) {
                 *l = (*l + torques[i] * h) * damp;
             }
         });
         let (q, l, inertia) = (&b.orientations, &b.angular_momenta, &b.inertias);
-        each_mut(&mut b.angular_velocities, |i, w| {
+        each_light_mut(&mut b.angular_velocities, |i, w| {
             if moves(i) {
                 *w = angular_velocity(q[i], l[i], inertia[i]);
             }
@@ -120,13 +120,13 @@ impl World {
         let (fixed, asleep) = (&b.fixed, &b.asleep);
         let moves = |i: usize| !fixed[i] && !asleep[i];
         let v = &b.velocities;
-        each_mut(&mut b.positions, |i, x| {
+        each_light_mut(&mut b.positions, |i, x| {
             if moves(i) {
                 *x += v[i] * h;
             }
         });
         let (l, inertia) = (&b.angular_momenta, &b.inertias);
-        each_mut2(&mut b.orientations, &mut b.angular_velocities, |i, q, w| {
+        each_light_mut2(&mut b.orientations, &mut b.angular_velocities, |i, q, w| {
             if moves(i) && l[i] != Vec3::ZERO {
                 free_rotor_step(q, l[i], inertia[i], h);
                 *w = angular_velocity(*q, l[i], inertia[i]);
@@ -143,6 +143,7 @@ impl World {
 
     /// Rebuild the candidate pairs (bodies and walls), keeping the history of surviving pairs.
     pub(super) fn rebuild_pairs(&mut self) {
+        self.store_gates();
         let b = &mut self.bodies;
         let m = 1.0 + self.margin_fraction;
         self.inflated.clear();
@@ -152,6 +153,8 @@ impl World {
         self.candidate_keys.clear();
         self.candidate_keys.extend(self.index_pairs.iter().map(|&(i, j)| (b.ids[i], i, Contactee::Body(b.ids[j]), j)));
         merge_pairs(&mut self.pairs, &self.candidate_keys, &mut self.scratch_pairs);
+        self.gates.clear();
+        self.gates.extend(self.pairs.iter().map(PairGate::of));
         self.candidate_keys.clear();
         for i in (0..b.len()).filter(|&i| !b.fixed[i]) {
             for (w, wall) in self.walls.iter().enumerate() {
@@ -163,6 +166,15 @@ impl World {
         merge_pairs(&mut self.wall_pairs, &self.candidate_keys, &mut self.scratch_pairs);
         b.anchors.copy_from_slice(&b.positions);
         self.pairs_dirty = false;
+    }
+
+    /// Write the gates' clearances back into their pairs and drop the gates (before the pair
+    /// list changes; `rebuild_pairs` makes new ones).
+    pub(super) fn store_gates(&mut self) {
+        for (p, g) in self.pairs.iter_mut().zip(&self.gates) {
+            p.cache.clearance = g.clearance;
+        }
+        self.gates.clear();
     }
 
     /// Sleep bookkeeping after the step (see `sleep`).
