@@ -43,7 +43,12 @@ def _parse(argv):
     p.add_argument("--no-sleep", action="store_true", help="integrate every body every step "
                    "(default: the engine's sleeping of bodies at rest is on)")
     p.add_argument("--cache-dir", default=str(ROOT / ".cache" / "beds"), help="settled bed cache")
+    p.add_argument("--bed-settings", type=json.loads, default={},
+                   help="JSON object of deposition settings replacing those of BED_SETTINGS "
+                        "(e.g. '{\"max_speed\": 0.1}'); a bad key or value is named in the error")
     args = p.parse_args(argv)
+    if not isinstance(args.bed_settings, dict):
+        p.error(f"--bed-settings {json.dumps(args.bed_settings)}: must be a JSON object of deposition settings")
     if args.threads < 1:
         p.error(f"--threads {args.threads}: must be >= 1")
     if not args.duration > 0:
@@ -76,7 +81,7 @@ def main(argv=None) -> int:
     ore = rockfrag.Material.ore().replace(stiffness_scale=args.stiffness_scale)
     t0 = time.perf_counter()
     bed = rockfrag.deposit_bed(args.bed_count, 0.2, 2.0, 2.0, ore, args.seed, cache_dir=args.cache_dir,
-                               settings=BED_SETTINGS, progress=_deposit_progress)
+                               settings={**BED_SETTINGS, **args.bed_settings}, progress=_deposit_progress)
     bed_s = time.perf_counter() - t0
     sim = rockfrag.Simulation(dt=args.dt)
     sim.sleep = not args.no_sleep
