@@ -21,6 +21,11 @@ impl Polygon {
         Polygon { buffers: [[Vec3::ZERO; MAX_POLYGON]; 2], current: 0, len: 0 }
     }
 
+    /// Remove every point.
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
     /// Append a point; false if full.
     pub fn push(&mut self, p: Vec3) -> bool {
         if self.len == MAX_POLYGON {

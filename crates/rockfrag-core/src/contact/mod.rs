@@ -2,6 +2,7 @@
 //! laws as small pure functions (geometry, history, material) -> force, history.
 pub mod broad_phase;
 pub mod clip;
+pub mod feature_walk;
 pub mod history;
 pub mod narrow_phase;
 pub mod normal_law;
@@ -10,6 +11,7 @@ pub mod plane_contact;
 pub mod polyhedron_contact;
 pub mod shape;
 pub mod tangential_law;
+pub mod topology;
 
 pub use history::Contactee;
 pub use narrow_phase::{ClipNarrowPhase, ContactGeometry, NarrowPhase};

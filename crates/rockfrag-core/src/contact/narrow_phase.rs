@@ -1,5 +1,6 @@
 //! The narrow-phase interface: how two placed convex shapes (or a shape and a plane) touch.
 //! One trait so a faster specialised implementation can replace the default one.
+use super::feature_walk::Feature;
 use super::shape::ContactShape;
 use crate::math::{Rot3, Vec3};
 
@@ -48,6 +49,11 @@ pub struct PairCache {
     /// Whether the last evaluation found the bodies overlapping (then the cached axis is the
     /// contact normal, which cannot separate them, and its test is skipped).
     pub touching: bool,
+    /// The facet of the Minkowski difference that gave the overlap, while touching: where the
+    /// next step's feature walk starts.
+    pub feature: Feature,
+    /// The other body's vertex supporting that facet (see `feature_walk::Facet::support`).
+    pub support: u32,
 }
 
 /// Contact detection between convex bodies and against planes.

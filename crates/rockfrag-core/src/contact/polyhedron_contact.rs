@@ -2,10 +2,15 @@
 //!
 //! 1. Cached separating axis (warm start): if the axis kept from the previous step still
 //!    separates the two support intervals, the pair is apart and nothing else is computed.
-//! 2. Otherwise GJK, and EPA when they overlap (parry3d-f64), warm-started from the cached
+//! 2. A contact that persists from the previous step: the feature walk
+//!    ([`super::feature_walk`]) from the facet of the previous step gives the penetration
+//!    depth δ and its direction n (a -> b), exactly and without GJK/EPA.
+//! 3. Otherwise GJK, and EPA when they overlap (parry3d-f64), warm-started from the cached
 //!    axis: the overlap δ is the penetration depth (continuous as bodies move and rotate) and
-//!    n its direction (a -> b).
-//! 3. Contact point, the centre of the overlap region: the face of either body best aligned
+//!    n its direction (a -> b). A new contact starts its feature walk from the EPA normal; if
+//!    the walk's facet agrees with EPA's depth (to EPA's tolerance) it is used and kept,
+//!    otherwise EPA's result, and the next step runs GJK/EPA again.
+//! 4. Contact point, the centre of the overlap region: the face of either body best aligned
 //!    with n is the reference face, the other body's face most opposed to it the incident face;
 //!    the incident face is clipped by the reference face's side planes, and the point is the
 //!    centroid of the clipped points below the reference plane weighted by w_k = (d_k/d_max)^7
@@ -16,13 +21,14 @@
 //!    (the EPA witness point alone conserves energy best, 0.09 % in the 100-rock test, but
 //!    spins a face-down cube landing on a block at 0.6 rad/s; linear depth weights spin it not
 //!    at all but drift 2 %; these weights: no spin and 0.38 %). With no clipped point (edge
-//!    crossing edge) it is the midpoint of the EPA witness points.
+//!    crossing edge) it is the midpoint of the EPA witness points, or of the closest points of the two edges.
 //! The reference face is chosen by alignment, not by argument order, so swapping a and b gives
 //! the same point and the opposite normal.
 use super::clip::Polygon;
+use super::feature_walk::{Facet, Feature, PairFrame};
 use super::plane_contact::SMOOTH_MAX_EXPONENT;
 use super::narrow_phase::{ContactGeometry, PairCache, Placed};
-use crate::math::{Pose3, Vec3};
+use crate::math::{Mat3, Pose3, Vec3};
 use super::shape::ContactShape;
 use parry3d_f64::query::epa::EPA;
 use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
@@ -31,6 +37,8 @@ use std::cell::RefCell;
 thread_local! {
     /// One EPA per thread, reused: its polytope buffers are allocated once, not per contact.
     static EPA_BUFFERS: RefCell<EPA> = RefCell::new(EPA::new());
+    /// One clipping polygon per thread (its two 64-point buffers are not cleared per contact).
+    static POLYGON: RefCell<Polygon> = RefCell::new(Polygon::new());
 }
 
 /// parry's `contact_support_map_support_map_with_params` with the EPA of this thread: GJK from
@@ -54,8 +62,23 @@ fn gap_along(a: Placed, b: Placed, n: Vec3) -> f64 {
     min_b - max_a
 }
 
+/// Largest difference between EPA's depth and the walk's for the walk's facet to be taken as
+/// the contact's (m): parry's EPA stops within about 1e-10 of the depth of rocks of 0.2 m.
+const EPA_AGREEMENT: f64 = 1e-9;
+
+/// b in a's body frame, for the feature walk.
+fn pair_frame<'s>(a: &Placed<'s>, b: &Placed<'s>) -> PairFrame<'s> {
+    let to_a = a.orientation.inverse();
+    PairFrame::new(a.shape, b.shape, Mat3::from_quat(to_a * b.orientation), to_a * (b.position - a.position))
+}
+
 /// Contact between a and b (see the module doc).
 pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option<ContactGeometry> {
+    if cache.touching && cache.feature != Feature::Unknown {
+        if let Some(facet) = pair_frame(&a, &b).walk(cache.feature, Some(cache.support), a.orientation.inverse() * cache.axis) {
+            return facet_contact(a, b, facet, cache);
+        }
+    }
     if cache.axis != Vec3::ZERO && !cache.touching {
         let gap = gap_along(a, b, cache.axis);
         if gap > 0.0 {
@@ -65,6 +88,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
     }
     cache.clearance = 0.0;
     cache.touching = false;
+    cache.feature = Feature::Unknown;
     let pose_a = Pose3::from_parts(a.position, a.orientation);
     let pose_b = Pose3::from_parts(b.position, b.orientation);
     let pos12 = pose_a.inv_mul(&pose_b);
@@ -79,10 +103,15 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
                 cache.clearance = -overlap;
                 return None;
             }
-            let witness_mid = pose_a * ((p1 + p2) * 0.5);
-            let point = clipped_centre(a, b, normal).unwrap_or(witness_mid);
-            cache.touching = true;
-            Some(ContactGeometry { normal, overlap, point, force_factor: 1.0 })
+            match pair_frame(&a, &b).walk(Feature::Unknown, None, n1) {
+                Some(facet) if (facet.overlap - overlap).abs() <= EPA_AGREEMENT => facet_contact(a, b, facet, cache),
+                _ => {
+                    let witness_mid = pose_a * ((p1 + p2) * 0.5);
+                    let point = clipped_centre(a, b, normal, None).unwrap_or(witness_mid);
+                    cache.touching = true;
+                    Some(ContactGeometry { normal, overlap, point, force_factor: 1.0 })
+                }
+            }
         }
         GJKResult::NoIntersection(dir) => {
             let axis = a.orientation * dir;
@@ -94,15 +123,48 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
     }
 }
 
-/// Weighted centre of the incident face clipped by the reference face (module doc, 3).
-fn clipped_centre(a: Placed, b: Placed, normal: Vec3) -> Option<Vec3> {
-    let (fa, align_a) = a.shape.most_aligned_face(a.orientation.inverse() * normal);
-    let (fb, align_b) = b.shape.most_aligned_face(b.orientation.inverse() * -normal);
-    let (reference, ref_face, incident, n) = if align_a >= align_b { (a, fa, b, normal) } else { (b, fb, a, -normal) };
+/// The contact given by a facet of the feature walk, and the cache for the next step: apart
+/// (clearance −overlap) or touching at this facet.
+fn facet_contact(a: Placed, b: Placed, facet: Facet, cache: &mut PairCache) -> Option<ContactGeometry> {
+    let normal = a.orientation * facet.axis;
+    cache.axis = normal;
+    if facet.overlap <= 0.0 {
+        (cache.touching, cache.feature, cache.clearance) = (false, Feature::Unknown, -facet.overlap);
+        return None;
+    }
+    (cache.touching, cache.feature, cache.support, cache.clearance) = (true, facet.feature, facet.support, 0.0);
+    let face = match facet.feature {
+        Feature::FaceA(f) => Some((true, f as usize)),
+        Feature::FaceB(g) => Some((false, g as usize)),
+        _ => None,
+    };
+    let point = clipped_centre(a, b, normal, face).unwrap_or_else(|| a.to_world(pair_frame(&a, &b).witness_mid(&facet)));
+    Some(ContactGeometry { normal, overlap: facet.overlap, point, force_factor: 1.0 })
+}
+
+/// Weighted centre of the incident face clipped by the reference face (module doc, 4).
+/// `face`: the facet's face when the walk's facet is one (a's face: true), which is then the
+/// face best aligned with the normal, and the reference face.
+fn clipped_centre(a: Placed, b: Placed, normal: Vec3, face: Option<(bool, usize)>) -> Option<Vec3> {
+    let (reference, ref_face, incident, n) = match face {
+        Some((true, f)) => (a, f, b, normal),
+        Some((false, g)) => (b, g, a, -normal),
+        None => {
+            let (fa, align_a) = a.shape.most_aligned_face(a.orientation.inverse() * normal);
+            let (fb, align_b) = b.shape.most_aligned_face(b.orientation.inverse() * -normal);
+            if align_a >= align_b { (a, fa, b, normal) } else { (b, fb, a, -normal) }
+        }
+    };
+    let (inc_face, _) = incident.shape.most_aligned_face(incident.orientation.inverse() * -n);
+    POLYGON.with_borrow_mut(|polygon| clip_and_weigh(polygon, reference, ref_face, incident, inc_face))
+}
+
+/// The weighted centre of incident face `inc_face` clipped by reference face `ref_face` (see
+/// `clipped_centre`), in `polygon`.
+fn clip_and_weigh(polygon: &mut Polygon, reference: Placed, ref_face: usize, incident: Placed, inc_face: usize) -> Option<Vec3> {
+    polygon.clear();
     let ref_normal = reference.orientation * reference.shape.face_normals[ref_face];
     let ref_offset = ref_normal.dot(reference.position) + reference.shape.face_offsets[ref_face];
-    let (inc_face, _) = incident.shape.most_aligned_face(incident.orientation.inverse() * -n);
-    let mut polygon = Polygon::new();
     for &v in incident.shape.face(inc_face) {
         if !polygon.push(incident.to_world(incident.shape.vertices[v])) {
             return None;
@@ -180,6 +242,62 @@ mod tests {
         let vertex = placed(&cube, Vec3::new(-0.3, 0.0, 0.5 + 0.25 * 3f64.sqrt() - 1e-3), q);
         let (g, _) = both_ways(a, vertex);
         assert!((g.overlap - 1e-3).abs() < 1e-9 && (g.point - Vec3::new(-0.3, 0.0, 0.5 - 5e-4)).length() < 1e-9, "{g:?}");
+    }
+
+    fn rock(seed: u64) -> ContactShape {
+        ContactShape::new(&crate::geometry::random_rock(0.2, seed, &crate::geometry::RockParams::default()).unwrap()).unwrap()
+    }
+
+    /// EPA's depth of a at the origin and b at (`q`, `t`), a's frame = world.
+    fn epa_depth(a: &ContactShape, b: &ContactShape, q: Rot3, t: Vec3) -> Option<f64> {
+        let pos12 = Pose3::from_parts(t, q);
+        match gjk_epa(&pos12, a, b, &mut VoronoiSimplex::new(), t.normalize()) {
+            GJKResult::ClosestPoints(p1, p2, n) => Some(-(p2 - p1).dot(n)),
+            _ => None,
+        }
+    }
+
+    #[test]
+    fn the_separating_axis_depth_over_all_facets_is_epas_depth() {
+        // An independent check of the facets (above all the edge-pair test) of the walk.
+        let mut compared = 0;
+        for k in 0..40u64 {
+            let (a, b) = (rock(100 + k), rock(200 + k));
+            let q = Rot3::from_rotation_z(k as f64 * 0.9) * Rot3::from_rotation_x(k as f64 * 0.4);
+            let t = Rot3::from_rotation_y(k as f64 * 1.3) * Rot3::from_rotation_z(k as f64 * 0.6) * Vec3::new(0.17, 0.0, 0.0);
+            let sat = crate::contact::feature_walk::brute_force(&PairFrame::new(&a, &b, Mat3::from_quat(q), t));
+            if let Some(epa) = epa_depth(&a, &b, q, t).filter(|&d| d > 0.0) {
+                assert!((sat - epa).abs() < EPA_AGREEMENT, "pair {k}: SAT {sat}, EPA {epa}");
+                compared += 1;
+            }
+        }
+        assert!(compared >= 20, "only {compared} pairs overlapped");
+    }
+
+    #[test]
+    fn a_persistent_contact_is_walked_and_matches_a_new_epa() {
+        let (ra, rb) = (rock(7), rock(8));
+        let a = placed(&ra, Vec3::ZERO, Rot3::IDENTITY);
+        let mut cache = PairCache::default();
+        let mut walked = 0;
+        for step in 0..200 {
+            // b approaches, rolls and slides over a, then leaves.
+            let s = step as f64;
+            let position = Vec3::new(0.002 * s - 0.2, 0.0, 0.19 - 0.0004 * s + 0.000002 * s * s);
+            let b = placed(&rb, position, Rot3::from_rotation_y(0.01 * s));
+            let was_touching = cache.touching && cache.feature != Feature::Unknown;
+            let tracked = polyhedron_contact(a, b, &mut cache);
+            let fresh = polyhedron_contact(a, b, &mut PairCache::default());
+            match (tracked, fresh) {
+                (Some(t), Some(f)) => {
+                    assert!((t.overlap - f.overlap).abs() < EPA_AGREEMENT && (t.normal - f.normal).length() < 1e-6, "step {step}: {t:?} {f:?}");
+                    walked += usize::from(was_touching);
+                }
+                (None, None) => {}
+                (t, f) => panic!("step {step}: tracked {t:?}, fresh {f:?}"),
+            }
+        }
+        assert!(walked >= 50, "only {walked} steps were walked");
     }
 
     #[test]

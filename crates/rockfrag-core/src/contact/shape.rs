@@ -6,6 +6,7 @@
 //! [`SupportMap`] that parry's GJK/EPA call (faster than parry's own hull, which scans an
 //! array of points with a branch per point).
 use crate::geometry::ConvexPolyhedron;
+use super::topology::Topology;
 use crate::math::Vec3;
 use parry3d_f64::shape::SupportMap;
 
@@ -45,6 +46,22 @@ impl Scan {
     }
 }
 
+/// An edge with what the feature walk reads of it, in one record (112 bytes) instead of five
+/// arrays: the walk visits edges in no order, and each array read would be a cache miss.
+#[derive(Clone, Copy, Debug)]
+pub struct EdgeRecord {
+    /// Outward normals of its two faces.
+    pub normals: [Vec3; 2],
+    /// normals[0] × normals[1]: along the edge (not unit).
+    pub direction: Vec3,
+    /// Its first end vertex.
+    pub point: Vec3,
+    /// Its two faces.
+    pub faces: [u32; 2],
+    /// Its end vertices (`point` is the first).
+    pub ends: [u32; 2],
+}
+
 /// Contact data of one shape, body frame.
 #[derive(Clone, Debug)]
 pub struct ContactShape {
@@ -60,12 +77,17 @@ pub struct ContactShape {
     pub face_vertices: Vec<usize>,
     /// Largest distance of a vertex from the origin (the centroid).
     pub bounding_radius: f64,
+    /// Edges, and the faces and vertices they join.
+    pub topology: Topology,
+    /// Each edge in one record of what the feature walk reads of it.
+    pub edges: Vec<EdgeRecord>,
     vertex_scan: Scan,
     face_scan: Scan,
 }
 
 impl ContactShape {
-    /// From a polyhedron given in its body frame. `None` with fewer than 4 vertices.
+    /// From a polyhedron given in its body frame. `None` with fewer than 4 vertices or an
+    /// open surface.
     pub fn new(shape: &ConvexPolyhedron) -> Option<Self> {
         let mut face_starts = vec![0];
         let mut face_vertices = Vec::new();
@@ -79,7 +101,19 @@ impl ContactShape {
         }
         let bounding_radius = vertices.iter().map(|v| v.length()).fold(0.0, f64::max);
         let face_normals = shape.face_normals().to_vec();
+        let topology = Topology::new(vertices.len(), &face_starts, &face_vertices)?;
+        let edges = topology
+            .edge_faces
+            .iter()
+            .zip(&topology.edge_vertices)
+            .map(|(&faces, &ends)| {
+                let normals = faces.map(|f| face_normals[f as usize]);
+                EdgeRecord { normals, direction: normals[0].cross(normals[1]), point: vertices[ends[0] as usize], faces, ends }
+            })
+            .collect();
         Some(ContactShape {
+            topology,
+            edges,
             vertex_scan: Scan::new(&vertices),
             face_scan: Scan::new(&face_normals),
             face_normals,
@@ -104,6 +138,28 @@ impl ContactShape {
     /// The vertex index maximising v · d (the lowest index among equal maxima) and v · d.
     pub fn support_vertex(&self, d: Vec3) -> (usize, f64) {
         self.vertex_scan.argmax(d)
+    }
+
+    /// The vertex maximising v · d and v · d, found by climbing from vertex `start` to a
+    /// neighbour of larger v · d while there is one. On a convex polyhedron a vertex with no
+    /// larger neighbour is a maximum (the simplex method's argument), so the value is that of
+    /// [`Self::support_vertex`]; among equal maxima the vertex may differ. Cheaper than the
+    /// scan when `start` is close (the support of a nearby direction).
+    pub fn support_from(&self, d: Vec3, start: usize) -> (usize, f64) {
+        let (mut v, mut best) = (start, self.vertices[start].dot(d));
+        loop {
+            let mut next = v;
+            for &w in self.topology.vertex_neighbours(v) {
+                let x = self.vertices[w as usize].dot(d);
+                if x > best {
+                    (best, next) = (x, w as usize);
+                }
+            }
+            if next == v {
+                return (v, best);
+            }
+            v = next;
+        }
     }
 
     /// The face whose normal is most aligned with `d` (body frame; the lowest index among

@@ -1,0 +1,368 @@
+//! Feature walk: the penetration depth of two convex polyhedra kept from step to step by a
+//! descent over the facets of their Minkowski difference, instead of a new GJK/EPA.
+//!
+//! The overlap of A and B along a unit axis m (from a to b) is o(m) = h_A(m) + h_B(−m), with
+//! h the support function. Every axis bounds the penetration depth from above (o(m) ≥ δ), an
+//! axis with o(m) < 0 separates the bodies, and δ = min o(m) is reached at a facet of the
+//! Minkowski difference A − B (the separating-axis theorem). Its facets are:
+//! - a face of A (axis its outward normal, o = its plane offset + h_B(−n)),
+//! - a face of B (axis minus its outward normal),
+//! - an edge of A and an edge of B whose arcs on the Gauss map cross (a "Minkowski face";
+//!   axis the cross product of the edges, o = m · (p_a − p_b) for points of the two edges;
+//!   Gregorius, "The separating axis test between convex polyhedra", GDC 2013).
+//!
+//! The walk starts at the facet of the previous step, evaluates the facets across its edges
+//! and moves to the one of least overlap, until none is less: a local minimum on the facet
+//! graph, exact to rounding (no iteration tolerance, unlike EPA). Started from the previous
+//! step's minimum it stays the global one as long as no facet that is not a neighbour
+//! overtakes it; [`super::polyhedron_contact`] checks it against GJK/EPA when a contact starts.
+//! Hand-written: parry offers SAT only for cuboids and triangles.
+//!
+//! Everything is computed in A's body frame, with B's points mapped by y ↦ r y + t.
+use super::shape::{ContactShape, EdgeRecord};
+use crate::math::{Mat3, Vec3};
+
+/// A facet of the Minkowski difference of the pair (a, b): the contact feature of the walk.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Feature {
+    /// Not known: the next evaluation starts from GJK/EPA.
+    #[default]
+    Unknown,
+    /// Face of body a.
+    FaceA(u32),
+    /// Face of body b.
+    FaceB(u32),
+    /// Edge of a and edge of b.
+    Edges(u32, u32),
+}
+
+/// A facet evaluated at the current poses.
+#[derive(Clone, Copy, Debug)]
+pub struct Facet {
+    /// The facet.
+    pub feature: Feature,
+    /// Its unit axis, a -> b, in a's body frame.
+    pub axis: Vec3,
+    /// Overlap along the axis (m; negative: the axis separates the bodies by that much).
+    pub overlap: f64,
+    /// A vertex of the other body where it supports the facet (b's for a face of a, a's for a
+    /// face of b; unused for an edge pair): where the next step's support search starts.
+    pub support: u32,
+}
+
+/// Most steps of one walk; a walk that does not settle within them gives up (the caller uses
+/// GJK/EPA). Typical walks take 0 to 2 steps.
+const MAX_STEPS: usize = 64;
+
+/// Body b placed in body a's frame.
+pub struct PairFrame<'a> {
+    a: &'a ContactShape,
+    b: &'a ContactShape,
+    /// Rotation of b's body frame into a's.
+    r: Mat3,
+    /// Its transpose (a's frame into b's).
+    rt: Mat3,
+    /// b's origin in a's frame.
+    t: Vec3,
+}
+
+impl<'a> PairFrame<'a> {
+    /// The pair with b at rotation `r` (a Mat3 of b's frame into a's) and origin `t` in a's frame.
+    pub fn new(a: &'a ContactShape, b: &'a ContactShape, r: Mat3, t: Vec3) -> Self {
+        PairFrame { a, b, r, rt: r.transpose(), t }
+    }
+
+    /// Face `f` of a: its normal, and b's support against it, searched from b's vertex `near`
+    /// if given (exact either way, see [`ContactShape::support_from`]).
+    fn face_a(&self, f: u32, near: Option<u32>) -> Facet {
+        let axis = self.a.face_normals[f as usize];
+        let d = self.rt * -axis;
+        let (vb, hb) = near.map_or_else(|| self.b.support_vertex(d), |v| self.b.support_from(d, v as usize));
+        Facet { feature: Feature::FaceA(f), axis, overlap: self.a.face_offsets[f as usize] + hb - axis.dot(self.t), support: vb as u32 }
+    }
+
+    /// Face `g` of b: minus its normal, and a's support along it (searched as in `face_a`).
+    fn face_b(&self, g: u32, near: Option<u32>) -> Facet {
+        let nb = self.r * self.b.face_normals[g as usize];
+        let (va, ha) = near.map_or_else(|| self.a.support_vertex(-nb), |v| self.a.support_from(-nb, v as usize));
+        Facet { feature: Feature::FaceB(g), axis: -nb, overlap: ha + nb.dot(self.t) + self.b.face_offsets[g as usize], support: va as u32 }
+    }
+
+    /// Edge `e` of a (body frame).
+    fn edge_a(&self, e: u32) -> Edge {
+        let r = &self.a.edges[e as usize];
+        Edge { index: e, n0: r.normals[0], n1: r.normals[1], direction: r.direction, point: r.point }
+    }
+
+    /// Edge `e` of b, in a's frame.
+    fn edge_b(&self, e: u32) -> Edge {
+        let r = &self.b.edges[e as usize];
+        Edge { index: e, n0: self.r * r.normals[0], n1: self.r * r.normals[1], direction: self.r * r.direction, point: self.r * r.point + self.t }
+    }
+
+    /// The facet's axis and overlap, the other body's support searched from vertex `near` if
+    /// given; `None` for an edge pair that is not a facet.
+    pub fn evaluate(&self, feature: Feature, near: Option<u32>) -> Option<Facet> {
+        match feature {
+            Feature::Unknown => None,
+            Feature::FaceA(f) => Some(self.face_a(f, near)),
+            Feature::FaceB(g) => Some(self.face_b(g, near)),
+            Feature::Edges(ea, eb) => edge_pair(&self.edge_a(ea), &self.edge_b(eb)),
+        }
+    }
+
+    /// The middle of the overlap at `facet` (a's frame): for a face, the other body's deepest
+    /// vertex moved back half the overlap; for an edge pair, the midpoint of the closest points
+    /// of the two edges.
+    pub fn witness_mid(&self, facet: &Facet) -> Vec3 {
+        match facet.feature {
+            Feature::FaceA(_) => (self.r * self.b.vertices[facet.support as usize] + self.t) + facet.axis * (0.5 * facet.overlap),
+            Feature::FaceB(_) => self.a.vertices[facet.support as usize] - facet.axis * (0.5 * facet.overlap),
+            Feature::Edges(ea, eb) => {
+                let [a0, a1] = self.a.topology.edge_vertices[ea as usize].map(|v| self.a.vertices[v as usize]);
+                let [b0, b1] = self.b.topology.edge_vertices[eb as usize].map(|v| self.r * self.b.vertices[v as usize] + self.t);
+                let (p, q) = closest_points_of_segments(a0, a1, b0, b1);
+                (p + q) * 0.5
+            }
+            Feature::Unknown => Vec3::ZERO,
+        }
+    }
+
+    /// The facet of least overlap among `facet` and its neighbours on the Minkowski difference
+    /// (across each of its edges; for a face also the faces of the same body across its
+    /// edges). Each edge of b is rotated into a's frame once.
+    fn best_neighbour(&self, facet: &Facet) -> Facet {
+        let (ta, tb) = (&self.a.topology, &self.b.topology);
+        let mut best = *facet;
+        let mut consider = |candidate: Option<Facet>| {
+            if let Some(c) = candidate.filter(|c| c.overlap < best.overlap) {
+                best = c;
+            }
+        };
+        match facet.feature {
+            Feature::Unknown => {}
+            Feature::FaceA(f) => {
+                for &e in ta.face_edges(f as usize) {
+                    consider(Some(self.face_a(other_face(&self.a.edges[e as usize], f), Some(facet.support))));
+                }
+                for &e in tb.vertex_edges(facet.support as usize) {
+                    let eb = self.edge_b(e);
+                    for &ea in ta.face_edges(f as usize) {
+                        consider(edge_pair(&self.edge_a(ea), &eb));
+                    }
+                }
+            }
+            Feature::FaceB(g) => {
+                for &e in tb.face_edges(g as usize) {
+                    consider(Some(self.face_b(other_face(&self.b.edges[e as usize], g), Some(facet.support))));
+                    let eb = self.edge_b(e);
+                    for &ea in ta.vertex_edges(facet.support as usize) {
+                        consider(edge_pair(&self.edge_a(ea), &eb));
+                    }
+                }
+            }
+            Feature::Edges(ea, eb) => {
+                let (record_a, record_b) = (&self.a.edges[ea as usize], &self.b.edges[eb as usize]);
+                for f in record_a.faces {
+                    consider(Some(self.face_a(f, Some(record_b.ends[0]))));
+                }
+                for g in record_b.faces {
+                    consider(Some(self.face_b(g, Some(record_a.ends[0]))));
+                }
+                let (edge_a, edge_b) = (self.edge_a(ea), self.edge_b(eb));
+                for v in record_b.ends {
+                    for &e in tb.vertex_edges(v as usize).iter().filter(|&&e| e != eb) {
+                        consider(edge_pair(&edge_a, &self.edge_b(e)));
+                    }
+                }
+                for v in record_a.ends {
+                    for &e in ta.vertex_edges(v as usize).iter().filter(|&&e| e != ea) {
+                        consider(edge_pair(&self.edge_a(e), &edge_b));
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// The facet of least overlap reached by steps to a neighbour of strictly less overlap,
+    /// from `start` (with the other body's support searched from `near`, the facet's last
+    /// support), or if that is no longer a facet (an edge pair whose arcs stopped crossing)
+    /// from the face best aligned with `axis` (a -> b, a's frame); `None` if the walk does not
+    /// settle.
+    pub fn walk(&self, start: Feature, near: Option<u32>, axis: Vec3) -> Option<Facet> {
+        let mut current = self.evaluate(start, near).or_else(|| self.evaluate(self.start(axis), None))?;
+        for _ in 0..MAX_STEPS {
+            let best = self.best_neighbour(&current);
+            if best.feature == current.feature {
+                return Some(current);
+            }
+            current = best;
+        }
+        None
+    }
+
+    /// The face of a or b best aligned with the axis `n` (a -> b, a's frame): where a walk
+    /// starts without a feature.
+    fn start(&self, n: Vec3) -> Feature {
+        let (fa, align_a) = self.a.most_aligned_face(n);
+        let (fb, align_b) = self.b.most_aligned_face(self.rt * -n);
+        if align_a >= align_b { Feature::FaceA(fa as u32) } else { Feature::FaceB(fb as u32) }
+    }
+}
+
+/// The closest points of the segments p0–p1 and q0–q1 (Ericson, "Real-time collision
+/// detection", 5.1.9), for segments that are not parallel.
+fn closest_points_of_segments(p0: Vec3, p1: Vec3, q0: Vec3, q1: Vec3) -> (Vec3, Vec3) {
+    let (d1, d2, r) = (p1 - p0, q1 - q0, p0 - q0);
+    let (a, e, f, b, c) = (d1.dot(d1), d2.dot(d2), d2.dot(r), d1.dot(d2), d1.dot(r));
+    let denom = a * e - b * b;
+    let mut s = if denom > 0.0 { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
+    let mut t = (b * s + f) / e;
+    if t < 0.0 {
+        t = 0.0;
+        s = (-c / a).clamp(0.0, 1.0);
+    } else if t > 1.0 {
+        t = 1.0;
+        s = ((b - c) / a).clamp(0.0, 1.0);
+    }
+    (p0 + d1 * s, q0 + d2 * t)
+}
+
+/// The face across `edge` from face `f`.
+fn other_face(edge: &EdgeRecord, f: u32) -> u32 {
+    if edge.faces[0] == f { edge.faces[1] } else { edge.faces[0] }
+}
+
+/// An edge with what the Minkowski-face test needs, in a's frame: its two faces' outward
+/// normals, their cross product (along the edge) and one end point.
+#[derive(Clone, Copy, Debug)]
+struct Edge {
+    index: u32,
+    n0: Vec3,
+    n1: Vec3,
+    direction: Vec3,
+    point: Vec3,
+}
+
+/// The facet of edge `a` of body a and edge `b` of body b, if their arcs on the Gauss map
+/// cross (each arc joins the normals of the edge's two faces, b's negated): Gregorius's test
+/// (GDC 2013) — b's normals on opposite sides of the plane of a's arc, a's on opposite sides
+/// of that of b's, and the arcs in the same hemisphere — written with the edge directions
+/// u = n0 × n1: (b0·u_a)(b1·u_a) < 0, (a0·u_b)(a1·u_b) < 0, (b0·u_a)(a1·u_b) < 0. The axis
+/// u_a × u_b is turned to a's side of the arc (towards n0 + n1 of a); the overlap is then
+/// axis · (p_a − p_b), the two edges being the supports along it.
+fn edge_pair(a: &Edge, b: &Edge) -> Option<Facet> {
+    let (b0, b1) = (b.n0.dot(a.direction), b.n1.dot(a.direction));
+    let (a0, a1) = (a.n0.dot(b.direction), a.n1.dot(b.direction));
+    if b0 * b1 >= 0.0 || a0 * a1 >= 0.0 || b0 * a1 >= 0.0 {
+        return None;
+    }
+    let axis = a.direction.cross(b.direction).try_normalize()?;
+    let axis = if axis.dot(a.n0 + a.n1) < 0.0 { -axis } else { axis };
+    Some(Facet { feature: Feature::Edges(a.index, b.index), axis, overlap: axis.dot(a.point - b.point), support: 0 })
+}
+
+/// The least overlap over every face of a, every face of b and every edge pair that is a
+/// facet: the separating-axis theorem by brute force (tests only).
+#[cfg(test)]
+pub(crate) fn brute_force(frame: &PairFrame) -> f64 {
+    let faces_a = (0..frame.a.face_normals.len()).map(|f| Feature::FaceA(f as u32));
+    let faces_b = (0..frame.b.face_normals.len()).map(|g| Feature::FaceB(g as u32));
+    let (na, nb) = (frame.a.topology.edge_vertices.len() as u32, frame.b.topology.edge_vertices.len() as u32);
+    let edges = (0..na).flat_map(|ea| (0..nb).map(move |eb| Feature::Edges(ea, eb)));
+    faces_a.chain(faces_b).chain(edges).filter_map(|f| frame.evaluate(f, None)).map(|f| f.overlap).fold(f64::INFINITY, f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{random_rock, RockParams};
+    use crate::math::Rot3;
+
+    fn rock(seed: u64, size: f64) -> ContactShape {
+        ContactShape::new(&random_rock(size, seed, &RockParams::default()).unwrap()).unwrap()
+    }
+
+    /// b at rotation `q` and origin `base + s dir`, with s found by bisection in [near, far]
+    /// (s = near overlapping more than `depth`, s = far less) so that the brute-force depth
+    /// is `depth`; returns the frame and s.
+    fn placed_at_depth<'a>(a: &'a ContactShape, b: &'a ContactShape, q: Rot3, base: Vec3, dir: Vec3, depth: f64, (mut near, mut far): (f64, f64)) -> (PairFrame<'a>, f64) {
+        let r = Mat3::from_quat(q);
+        for _ in 0..40 {
+            let mid = 0.5 * (near + far);
+            if brute_force(&PairFrame::new(a, b, r, base + dir * mid)) > depth { near = mid } else { far = mid }
+        }
+        (PairFrame::new(a, b, r, base + dir * far), far)
+    }
+
+    fn turn(k: f64) -> Rot3 {
+        Rot3::from_rotation_z(k * 0.7) * Rot3::from_rotation_y(k * 1.9) * Rot3::from_rotation_x(k * 0.3)
+    }
+
+    #[test]
+    fn closest_points_of_two_crossing_and_two_skew_segments() {
+        let (p, q) = closest_points_of_segments(Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.5, -1.0, 1.0), Vec3::new(0.5, 1.0, 1.0));
+        assert!((p - Vec3::new(0.5, 0.0, 0.0)).length() < 1e-15 && (q - Vec3::new(0.5, 0.0, 1.0)).length() < 1e-15);
+        let (p, q) = closest_points_of_segments(Vec3::ZERO, Vec3::X, Vec3::new(2.0, -1.0, 1.0), Vec3::new(2.0, 1.0, 1.0));
+        assert!((p - Vec3::X).length() < 1e-15 && (q - Vec3::new(2.0, 0.0, 1.0)).length() < 1e-15, "clamped to the end of the first");
+    }
+
+    fn edge(n0: Vec3, n1: Vec3) -> Edge {
+        Edge { index: 0, n0, n1, direction: n0.cross(n1), point: Vec3::ZERO }
+    }
+
+    #[test]
+    fn two_edges_are_a_facet_when_their_arcs_cross() {
+        // a's arc runs from +x over +z to (−1, 0, 1); the arc of b's negated normals lies over
+        // +z in the y–z plane (the arcs cross at +z: a facet with axis +z); b turned upside
+        // down, its negated arc lies over −z, which a's arc misses.
+        let a = edge(Vec3::X, Vec3::new(-1.0, 0.0, 1.0).normalize());
+        let b = edge(-Vec3::new(0.0, 1.0, 1.0).normalize(), -Vec3::new(0.0, -1.0, 1.0).normalize());
+        let facet = edge_pair(&a, &b).expect("a facet");
+        assert!((facet.axis - Vec3::Z).length() < 1e-15);
+        assert!(edge_pair(&a, &edge(-b.n0, -b.n1)).is_none());
+        assert!(edge_pair(&a, &edge(b.n1, b.n0)).is_some(), "the order of an edge's faces does not matter");
+    }
+
+    #[test]
+    fn a_walk_from_the_best_aligned_face_finds_the_least_overlap_of_all_facets() {
+        let trials = 60;
+        let mut missed = 0;
+        for k in 0..trials {
+            let (a, b) = (rock(2 * k, 0.2), rock(2 * k + 1, 0.15 + 0.002 * k as f64));
+            let dir = turn(k as f64 + 0.5) * Vec3::X;
+            let depth = 1e-5 * (1 + k % 50) as f64;
+            let (frame, _) = placed_at_depth(&a, &b, turn(k as f64), Vec3::ZERO, dir, depth, (0.0, a.bounding_radius + b.bounding_radius));
+            let exact = brute_force(&frame);
+            let walked = frame.walk(Feature::Unknown, None, dir).expect("settles");
+            assert!(walked.overlap >= exact - 1e-15, "no facet overlaps less than the depth");
+            missed += usize::from(walked.overlap > exact + 1e-15);
+        }
+        assert!(missed <= 1, "{missed} of {trials} walks missed the least overlap");
+    }
+
+    #[test]
+    fn a_walk_from_the_last_facet_tracks_a_rolling_and_sliding_pair() {
+        let (a, b) = (rock(11, 0.2), rock(12, 0.2));
+        let dir = Vec3::new(0.3, -0.5, 0.8).normalize();
+        let side = Vec3::new(-dir.y, dir.x, 0.0).normalize();
+        let (start, mut s) = placed_at_depth(&a, &b, Rot3::IDENTITY, Vec3::ZERO, dir, 2e-4, (0.0, 0.4));
+        let first = start.walk(Feature::Unknown, None, dir).unwrap();
+        let (mut feature, mut near, mut axis, mut changes) = (first.feature, first.support, first.axis, 0);
+        for step in 1..=300 {
+            // b turns (0.003 rad per step) and slides sideways (0.1 mm per step) over a, its
+            // overlap oscillating between 0.1 and 0.3 mm.
+            let q = Rot3::from_axis_angle(Vec3::new(1.0, 1.0, 0.0).normalize(), 0.003 * step as f64);
+            let depth = 2e-4 + 1e-4 * (step as f64 * 0.05).sin();
+            let frame;
+            (frame, s) = placed_at_depth(&a, &b, q, side * (1e-4 * step as f64), dir, depth, (s - 0.01, s + 0.01));
+            let walked = frame.walk(feature, Some(near), axis).expect("settles");
+            let exact = brute_force(&frame);
+            assert!((walked.overlap - exact).abs() <= 1e-15, "step {step}: walked {} against {exact}", walked.overlap);
+            changes += usize::from(walked.feature != feature);
+            (feature, near, axis) = (walked.feature, walked.support, walked.axis);
+        }
+        assert!(changes >= 5, "the contact changed its feature only {changes} times: the test does not walk");
+    }
+}
