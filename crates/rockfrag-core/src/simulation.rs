@@ -1,6 +1,7 @@
 //! A simulation: a [`World`] plus what drives it over time. The breakage model hooks in here
 //! (it inspects loading energies after each step and replaces bodies that break).
 use crate::breakage::{BreakageModel, BreakageSettings};
+use crate::dynamics::parallel::in_pool;
 use crate::dynamics::{EngineError, World};
 
 /// A running simulation.
@@ -34,10 +35,7 @@ impl Simulation {
 
     /// Advance `n` steps.
     pub fn step(&mut self, n: usize) -> Result<(), EngineError> {
-        for _ in 0..n {
-            self.step_once()?;
-        }
-        Ok(())
+        in_pool(|| (0..n).try_for_each(|_| self.step_once()))
     }
 
     /// Advance by `duration` seconds: ceil(duration / dt) steps (the time step may change when
@@ -47,9 +45,11 @@ impl Simulation {
             return Err(EngineError::InvalidInput { name: "duration", value: duration.to_string(), allowed: ">= 0 and finite" });
         }
         let end = self.world.time() + duration;
-        while self.world.time() < end * (1.0 - 1e-12) {
-            self.step_once()?;
-        }
-        Ok(())
+        in_pool(|| {
+            while self.world.time() < end * (1.0 - 1e-12) {
+                self.step_once()?;
+            }
+            Ok(())
+        })
     }
 }

@@ -18,8 +18,23 @@ pub const LIGHT_PARALLEL_MIN: usize = 4096;
 /// Smallest share of light items a thread takes.
 const LIGHT_CHUNK: usize = 1024;
 
+/// Runs `op` on a thread of rayon's pool, so that the loops inside it fork and join among the
+/// pool's threads instead of each handing its work over from outside the pool and waking it
+/// (a futex round trip per loop: on a 300-rock impact on 1 thread the kernel's scheduling took
+/// 12 % of the time). The stepping loops of the world and the simulation run in it.
+pub fn in_pool<R: Send>(op: impl FnOnce() -> R + Send) -> R {
+    let mut result = None;
+    rayon::scope(|_| result = Some(op()));
+    result.expect("the scope ran")
+}
+
+/// Whether a loop of `len` items with threshold `min` runs in parallel (never on one thread).
+fn parallel(len: usize, min: usize) -> bool {
+    len >= min && rayon::current_num_threads() > 1
+}
+
 fn each<A: Send>(a: &mut [A], min: usize, chunk: usize, f: impl Fn(usize, &mut A) + Sync + Send) {
-    if a.len() >= min {
+    if parallel(a.len(), min) {
         a.par_iter_mut().with_min_len(chunk).enumerate().for_each(|(i, x)| f(i, x));
     } else {
         a.iter_mut().enumerate().for_each(|(i, x)| f(i, x));
@@ -27,7 +42,7 @@ fn each<A: Send>(a: &mut [A], min: usize, chunk: usize, f: impl Fn(usize, &mut A
 }
 
 fn each2<A: Send, B: Send>(a: &mut [A], b: &mut [B], min: usize, chunk: usize, f: impl Fn(usize, &mut A, &mut B) + Sync + Send) {
-    if a.len() >= min {
+    if parallel(a.len(), min) {
         a.par_iter_mut().zip(b.par_iter_mut()).with_min_len(chunk).enumerate().for_each(|(i, (x, y))| f(i, x, y));
     } else {
         a.iter_mut().zip(b.iter_mut()).enumerate().for_each(|(i, (x, y))| f(i, x, y));

@@ -10,7 +10,7 @@
 //! ```
 //! Tangential displacements use the mid-step velocities, which are exactly those of the drift.
 use super::error::EngineError;
-use super::parallel::{each_light_mut, each_light_mut2};
+use super::parallel::{self, each_light_mut, each_light_mut2};
 use super::rotation::{angular_velocity, free_rotor_step};
 use super::world::World;
 use crate::contact::history::{merge_pairs, Contactee, PairGate};
@@ -71,10 +71,7 @@ impl World {
 
     /// Advance `n` steps (stops at the first error).
     pub fn step(&mut self, n: usize) -> Result<(), EngineError> {
-        for _ in 0..n {
-            self.step_once()?;
-        }
-        Ok(())
+        parallel::in_pool(|| (0..n).try_for_each(|_| self.step_once()))
     }
 
     /// Half kick: forces and torques of the last evaluation, gravity, optional damping.
