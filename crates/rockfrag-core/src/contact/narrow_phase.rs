@@ -1,7 +1,7 @@
 //! The narrow-phase interface: how two placed convex shapes (or a shape and a plane) touch.
 //! One trait so a faster specialised implementation can replace the default one.
 use super::feature_walk::Feature;
-use super::shape::ContactShape;
+use super::shape::{AlignedFace, ContactShape};
 use crate::math::{Rot3, Vec3};
 
 /// Geometry of one contact in the world frame.
@@ -54,6 +54,9 @@ pub struct PairCache {
     pub feature: Feature,
     /// The other body's vertex supporting that facet (see `feature_walk::Facet::support`).
     pub support: u32,
+    /// The faces of a and b best aligned with the contact normal (a's with n, b's with −n),
+    /// kept for the contact point.
+    pub aligned: [AlignedFace; 2],
 }
 
 /// Contact detection between convex bodies and against planes.

@@ -29,7 +29,7 @@ use super::feature_walk::{Facet, Feature, PairFrame};
 use super::plane_contact::SMOOTH_MAX_EXPONENT;
 use super::narrow_phase::{ContactGeometry, PairCache, Placed};
 use crate::math::{Mat3, Pose3, Vec3};
-use super::shape::ContactShape;
+use super::shape::{AlignedFace, ContactShape};
 use parry3d_f64::query::epa::EPA;
 use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
 use std::cell::RefCell;
@@ -107,7 +107,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
                 Some(facet) if (facet.overlap - overlap).abs() <= EPA_AGREEMENT => facet_contact(a, b, facet, cache),
                 _ => {
                     let witness_mid = pose_a * ((p1 + p2) * 0.5);
-                    let point = clipped_centre(a, b, normal, None).unwrap_or(witness_mid);
+                    let point = clipped_centre(a, b, normal, None, &mut cache.aligned).unwrap_or(witness_mid);
                     cache.touching = true;
                     Some(ContactGeometry { normal, overlap, point, force_factor: 1.0 })
                 }
@@ -138,24 +138,27 @@ fn facet_contact(a: Placed, b: Placed, facet: Facet, cache: &mut PairCache) -> O
         Feature::FaceB(g) => Some((false, g as usize)),
         _ => None,
     };
-    let point = clipped_centre(a, b, normal, face).unwrap_or_else(|| a.to_world(pair_frame(&a, &b).witness_mid(&facet)));
+    let point = clipped_centre(a, b, normal, face, &mut cache.aligned).unwrap_or_else(|| a.to_world(pair_frame(&a, &b).witness_mid(&facet)));
     Some(ContactGeometry { normal, overlap: facet.overlap, point, force_factor: 1.0 })
 }
 
 /// Weighted centre of the incident face clipped by the reference face (module doc, 4).
 /// `face`: the facet's face when the walk's facet is one (a's face: true), which is then the
-/// face best aligned with the normal, and the reference face.
-fn clipped_centre(a: Placed, b: Placed, normal: Vec3, face: Option<(bool, usize)>) -> Option<Vec3> {
-    let (reference, ref_face, incident, n) = match face {
-        Some((true, f)) => (a, f, b, normal),
-        Some((false, g)) => (b, g, a, -normal),
+/// face best aligned with the normal, and the reference face. The best aligned faces are
+/// looked up through `aligned` (a's with the normal, b's against it): the incident face is the
+/// other body's.
+fn clipped_centre(a: Placed, b: Placed, normal: Vec3, face: Option<(bool, usize)>, aligned: &mut [AlignedFace; 2]) -> Option<Vec3> {
+    let [kept_a, kept_b] = aligned;
+    let mut best_a = || a.shape.most_aligned_face_kept(a.orientation.inverse() * normal, kept_a);
+    let mut best_b = || b.shape.most_aligned_face_kept(b.orientation.inverse() * -normal, kept_b);
+    let (reference, ref_face, incident, inc_face) = match face {
+        Some((true, f)) => (a, f, b, best_b().0),
+        Some((false, g)) => (b, g, a, best_a().0),
         None => {
-            let (fa, align_a) = a.shape.most_aligned_face(a.orientation.inverse() * normal);
-            let (fb, align_b) = b.shape.most_aligned_face(b.orientation.inverse() * -normal);
-            if align_a >= align_b { (a, fa, b, normal) } else { (b, fb, a, -normal) }
+            let ((fa, align_a), (fb, align_b)) = (best_a(), best_b());
+            if align_a >= align_b { (a, fa, b, fb) } else { (b, fb, a, fa) }
         }
     };
-    let (inc_face, _) = incident.shape.most_aligned_face(incident.orientation.inverse() * -n);
     POLYGON.with_borrow_mut(|polygon| clip_and_weigh(polygon, reference, ref_face, incident, inc_face))
 }
 

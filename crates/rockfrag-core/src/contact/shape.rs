@@ -62,6 +62,25 @@ pub struct EdgeRecord {
     pub ends: [u32; 2],
 }
 
+/// The face of a shape most aligned with a direction, kept from step to step with what
+/// certifies it: each face's alignment n·d changes by at most |Δd| when d changes (unit
+/// normals), so while 2|d − d_scan| is below the margin between the best and the second-best
+/// alignment at the scan, the best face is the same and the scan of every face (a few cache
+/// misses each on a bed of thousands of shapes) is not needed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AlignedFace {
+    face: u32,
+    direction: Vec3,
+    margin: f64,
+}
+
+impl Default for AlignedFace {
+    /// Nothing kept: the next query scans.
+    fn default() -> Self {
+        AlignedFace { face: 0, direction: Vec3::ZERO, margin: -1.0 }
+    }
+}
+
 /// Contact data of one shape, body frame.
 #[derive(Clone, Debug)]
 pub struct ContactShape {
@@ -169,6 +188,22 @@ impl ContactShape {
     }
 }
 
+impl ContactShape {
+    /// [`Self::most_aligned_face`] of a unit direction `d`, the same face and alignment, taken
+    /// from `kept` while that certifies it (see [`AlignedFace`]; the alignment is recomputed as
+    /// the scan computes it) and scanned and kept otherwise.
+    pub fn most_aligned_face_kept(&self, d: Vec3, kept: &mut AlignedFace) -> (usize, f64) {
+        if 2.0 * (d - kept.direction).length() + 1e-12 < kept.margin {
+            let f = kept.face as usize;
+            return (f, self.face_normals[f].dot(d));
+        }
+        let (f, best) = self.most_aligned_face(d);
+        let second = self.face_normals.iter().enumerate().filter(|&(g, _)| g != f).map(|(_, n)| n.dot(d)).fold(f64::NEG_INFINITY, f64::max);
+        *kept = AlignedFace { face: f as u32, direction: d, margin: best - second };
+        (f, best)
+    }
+}
+
 impl SupportMap for ContactShape {
     fn local_support_point(&self, dir: Vec3) -> Vec3 {
         self.vertices[self.support_vertex(dir).0]
@@ -195,6 +230,7 @@ mod tests {
             state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
+        let mut reuses = 0;
         for k in 0..1000 {
             // The prism's 6 vertices leave padding lanes; axis directions make vertices tie.
             let shape = ContactShape::new(&shapes[k % 2]).unwrap();
@@ -206,6 +242,13 @@ mod tests {
             let alignments: Vec<f64> = shape.face_normals.iter().map(|n| n.dot(d)).collect();
             let best = alignments.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             assert_eq!(shape.most_aligned_face(d), (alignments.iter().position(|&x| x == best).unwrap(), best), "direction {d:?}");
+            // Kept from a nearby direction, the face and alignment are the scan's.
+            let mut kept = AlignedFace::default();
+            shape.most_aligned_face_kept((d + Vec3::new(next(), next(), next()) * 0.01).normalize(), &mut kept);
+            let reused = kept;
+            assert_eq!(shape.most_aligned_face_kept(d.normalize(), &mut kept), shape.most_aligned_face(d.normalize()));
+            reuses += usize::from(kept == reused);
         }
+        assert!(reuses > 100 && reuses < 1000, "{reuses} of 1000 queries reused the kept face: both ways must be tested");
     }
 }
