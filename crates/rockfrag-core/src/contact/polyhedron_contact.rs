@@ -21,7 +21,8 @@
 //!    (the EPA witness point alone conserves energy best, 0.09 % in the 100-rock test, but
 //!    spins a face-down cube landing on a block at 0.6 rad/s; linear depth weights spin it not
 //!    at all but drift 2 %; these weights: no spin and 0.38 %). With no clipped point (edge
-//!    crossing edge) it is the midpoint of the EPA witness points, or of the closest points of the two edges.
+//!    crossing edge) it is the midpoint of the EPA witness points, or of the closest points of
+//!    the two edges.
 //! The reference face is chosen by alignment, not by argument order, so swapping a and b gives
 //! the same point and the opposite normal.
 use super::clip::Polygon;
