@@ -21,6 +21,8 @@
 //! Everything is computed in A's body frame, with B's points mapped by y ↦ r y + t.
 use super::shape::{ContactShape, EdgeRecord};
 use crate::math::{Mat3, Vec3};
+use parry3d_f64::query::closest_points::closest_points_segment_segment_with_locations_nD;
+use parry3d_f64::shape::Segment;
 
 /// A facet of the Minkowski difference of the pair (a, b): the contact feature of the walk.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -121,8 +123,8 @@ impl<'a> PairFrame<'a> {
             Feature::Edges(ea, eb) => {
                 let [a0, a1] = self.a.topology.edge_vertices[ea as usize].map(|v| self.a.vertices[v as usize]);
                 let [b0, b1] = self.b.topology.edge_vertices[eb as usize].map(|v| self.r * self.b.vertices[v as usize] + self.t);
-                let (p, q) = closest_points_of_segments(a0, a1, b0, b1);
-                (p + q) * 0.5
+                let (on_a, on_b) = closest_points_segment_segment_with_locations_nD((&a0, &a1), (&b0, &b1));
+                (Segment::new(a0, a1).point_at(&on_a) + Segment::new(b0, b1).point_at(&on_b)) * 0.5
             }
             Feature::Unknown => Vec3::ZERO,
         }
@@ -211,24 +213,6 @@ impl<'a> PairFrame<'a> {
     }
 }
 
-/// The closest points of the segments p0–p1 and q0–q1 (Ericson, "Real-time collision
-/// detection", 5.1.9), for segments that are not parallel.
-fn closest_points_of_segments(p0: Vec3, p1: Vec3, q0: Vec3, q1: Vec3) -> (Vec3, Vec3) {
-    let (d1, d2, r) = (p1 - p0, q1 - q0, p0 - q0);
-    let (a, e, f, b, c) = (d1.dot(d1), d2.dot(d2), d2.dot(r), d1.dot(d2), d1.dot(r));
-    let denom = a * e - b * b;
-    let mut s = if denom > 0.0 { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
-    let mut t = (b * s + f) / e;
-    if t < 0.0 {
-        t = 0.0;
-        s = (-c / a).clamp(0.0, 1.0);
-    } else if t > 1.0 {
-        t = 1.0;
-        s = ((b - c) / a).clamp(0.0, 1.0);
-    }
-    (p0 + d1 * s, q0 + d2 * t)
-}
-
 /// The face across `edge` from face `f`.
 fn other_face(edge: &EdgeRecord, f: u32) -> u32 {
     if edge.faces[0] == f { edge.faces[1] } else { edge.faces[0] }
@@ -298,14 +282,6 @@ mod tests {
 
     fn turn(k: f64) -> Rot3 {
         Rot3::from_rotation_z(k * 0.7) * Rot3::from_rotation_y(k * 1.9) * Rot3::from_rotation_x(k * 0.3)
-    }
-
-    #[test]
-    fn closest_points_of_two_crossing_and_two_skew_segments() {
-        let (p, q) = closest_points_of_segments(Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.5, -1.0, 1.0), Vec3::new(0.5, 1.0, 1.0));
-        assert!((p - Vec3::new(0.5, 0.0, 0.0)).length() < 1e-15 && (q - Vec3::new(0.5, 0.0, 1.0)).length() < 1e-15);
-        let (p, q) = closest_points_of_segments(Vec3::ZERO, Vec3::X, Vec3::new(2.0, -1.0, 1.0), Vec3::new(2.0, 1.0, 1.0));
-        assert!((p - Vec3::X).length() < 1e-15 && (q - Vec3::new(2.0, 0.0, 1.0)).length() < 1e-15, "clamped to the end of the first");
     }
 
     fn edge(n0: Vec3, n1: Vec3) -> Edge {

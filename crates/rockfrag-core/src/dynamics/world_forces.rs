@@ -156,6 +156,8 @@ impl World {
         self.reach.resize(b.len(), 0.0);
         each_light_mut(&mut self.reach, |i, r| *r = reach_of_motion(b, i, dt));
         let reach = &self.reach;
+        // The gates are made here, the first force pass after the pair list changed
+        // (`store_gates` dropped the old ones).
         if self.gates.len() != self.pairs.len() {
             self.gates.clear();
             self.gates.extend(self.pairs.iter().map(PairGate::of));

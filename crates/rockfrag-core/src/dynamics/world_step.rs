@@ -13,7 +13,7 @@ use super::error::EngineError;
 use super::parallel::{self, each_light_mut, each_light_mut2};
 use super::rotation::{angular_velocity, free_rotor_step};
 use super::world::World;
-use crate::contact::history::{merge_pairs, Contactee, PairGate};
+use crate::contact::history::{merge_pairs, Contactee};
 use crate::math::Vec3;
 use std::time::Instant;
 
@@ -150,8 +150,6 @@ impl World {
         self.candidate_keys.clear();
         self.candidate_keys.extend(self.index_pairs.iter().map(|&(i, j)| (b.ids[i], i, Contactee::Body(b.ids[j]), j)));
         merge_pairs(&mut self.pairs, &self.candidate_keys, &mut self.scratch_pairs);
-        self.gates.clear();
-        self.gates.extend(self.pairs.iter().map(PairGate::of));
         self.candidate_keys.clear();
         for i in (0..b.len()).filter(|&i| !b.fixed[i]) {
             for (w, wall) in self.walls.iter().enumerate() {
@@ -166,7 +164,7 @@ impl World {
     }
 
     /// Write the gates' clearances back into their pairs and drop the gates (before the pair
-    /// list changes; `rebuild_pairs` makes new ones).
+    /// list changes; the next force pass makes new ones).
     pub(super) fn store_gates(&mut self) {
         for (p, g) in self.pairs.iter_mut().zip(&self.gates) {
             p.cache.clearance = g.clearance;
