@@ -79,27 +79,55 @@ impl<'a> PairFrame<'a> {
     fn face_a(&self, f: u32, near: Option<u32>) -> Facet {
         let axis = self.a.face_normals[f as usize];
         let d = self.rt * -axis;
-        let (vb, hb) = near.map_or_else(|| self.b.support_vertex(d), |v| self.b.support_from(d, v as usize));
-        Facet { feature: Feature::FaceA(f), axis, overlap: self.a.face_offsets[f as usize] + hb - axis.dot(self.t), support: vb as u32 }
+        let (vb, _) = near.map_or_else(|| self.b.support_vertex(d), |v| self.b.support_from(d, v as usize));
+        self.face_a_at(f, axis, self.a.face_offsets[f as usize], vb as u32, self.b.vertices[vb])
+    }
+
+    /// Face `f` of a (outward normal `axis`, plane offset `offset`) against b's vertex `vb` at
+    /// `y` (b's frame) as its support: the facet of `face_a` when `vb` is b's support.
+    pub(super) fn face_a_at(&self, f: u32, axis: Vec3, offset: f64, vb: u32, y: Vec3) -> Facet {
+        let hb = y.dot(self.rt * -axis);
+        Facet { feature: Feature::FaceA(f), axis, overlap: offset + hb - axis.dot(self.t), support: vb }
     }
 
     /// Face `g` of b: minus its normal, and a's support along it (searched as in `face_a`).
     fn face_b(&self, g: u32, near: Option<u32>) -> Facet {
-        let nb = self.r * self.b.face_normals[g as usize];
-        let (va, ha) = near.map_or_else(|| self.a.support_vertex(-nb), |v| self.a.support_from(-nb, v as usize));
-        Facet { feature: Feature::FaceB(g), axis: -nb, overlap: ha + nb.dot(self.t) + self.b.face_offsets[g as usize], support: va as u32 }
+        let normal = self.b.face_normals[g as usize];
+        let nb = self.r * normal;
+        let (va, _) = near.map_or_else(|| self.a.support_vertex(-nb), |v| self.a.support_from(-nb, v as usize));
+        self.face_b_at(g, normal, self.b.face_offsets[g as usize], va as u32, self.a.vertices[va])
+    }
+
+    /// Face `g` of b (outward normal `normal` and plane offset `offset` in b's frame) against
+    /// a's vertex `va` at `x` as its support: the facet of `face_b` when `va` is a's support.
+    pub(super) fn face_b_at(&self, g: u32, normal: Vec3, offset: f64, va: u32, x: Vec3) -> Facet {
+        let nb = self.r * normal;
+        Facet { feature: Feature::FaceB(g), axis: -nb, overlap: x.dot(-nb) + nb.dot(self.t) + offset, support: va }
     }
 
     /// Edge `e` of a (body frame).
     fn edge_a(&self, e: u32) -> Edge {
-        let r = &self.a.edges[e as usize];
-        Edge { index: e, n0: r.normals[0], n1: r.normals[1], direction: r.direction, point: r.point }
+        Edge::of(&self.a.edges[e as usize], e)
     }
 
     /// Edge `e` of b, in a's frame.
     fn edge_b(&self, e: u32) -> Edge {
-        let r = &self.b.edges[e as usize];
-        Edge { index: e, n0: self.r * r.normals[0], n1: self.r * r.normals[1], direction: self.r * r.direction, point: self.r * r.point + self.t }
+        self.placed(Edge::of(&self.b.edges[e as usize], e))
+    }
+
+    /// An edge of b given in b's frame, in a's frame.
+    pub(super) fn placed(&self, e: Edge) -> Edge {
+        Edge { index: e.index, n0: self.r * e.n0, n1: self.r * e.n1, direction: self.r * e.direction, point: self.r * e.point + self.t }
+    }
+
+    /// The rotation of b's frame into a's and b's origin in a's frame.
+    pub(super) fn pose(&self) -> (Mat3, Vec3) {
+        (self.r, self.t)
+    }
+
+    /// The two shapes.
+    pub(super) fn shapes(&self) -> (&'a ContactShape, &'a ContactShape) {
+        (self.a, self.b)
     }
 
     /// The facet's axis and overlap, the other body's support searched from vertex `near` if
@@ -118,11 +146,26 @@ impl<'a> PairFrame<'a> {
     /// of the two edges.
     pub fn witness_mid(&self, facet: &Facet) -> Vec3 {
         match facet.feature {
-            Feature::FaceA(_) => (self.r * self.b.vertices[facet.support as usize] + self.t) + facet.axis * (0.5 * facet.overlap),
-            Feature::FaceB(_) => self.a.vertices[facet.support as usize] - facet.axis * (0.5 * facet.overlap),
+            Feature::FaceA(_) => self.witness_mid_at(facet, [self.b.vertices[facet.support as usize]; 2], [Vec3::ZERO; 2]),
+            Feature::FaceB(_) => self.witness_mid_at(facet, [self.a.vertices[facet.support as usize]; 2], [Vec3::ZERO; 2]),
             Feature::Edges(ea, eb) => {
-                let [a0, a1] = self.a.topology.edge_vertices[ea as usize].map(|v| self.a.vertices[v as usize]);
-                let [b0, b1] = self.b.topology.edge_vertices[eb as usize].map(|v| self.r * self.b.vertices[v as usize] + self.t);
+                let ends = |shape: &ContactShape, e: u32| shape.topology.edge_vertices[e as usize].map(|v| shape.vertices[v as usize]);
+                self.witness_mid_at(facet, ends(self.a, ea), ends(self.b, eb))
+            }
+            Feature::Unknown => Vec3::ZERO,
+        }
+    }
+
+    /// [`Self::witness_mid`] from the points it reads, each in its body's frame: for a face of
+    /// a, `first[0]` is b's support vertex; for a face of b, a's; for an edge pair, `first` and
+    /// `second` are the end points of a's and b's edge (lower vertex index first).
+    pub(super) fn witness_mid_at(&self, facet: &Facet, first: [Vec3; 2], second: [Vec3; 2]) -> Vec3 {
+        match facet.feature {
+            Feature::FaceA(_) => (self.r * first[0] + self.t) + facet.axis * (0.5 * facet.overlap),
+            Feature::FaceB(_) => first[0] - facet.axis * (0.5 * facet.overlap),
+            Feature::Edges(..) => {
+                let [a0, a1] = first;
+                let [b0, b1] = second.map(|p| self.r * p + self.t);
                 let (on_a, on_b) = closest_points_segment_segment_with_locations_nD((&a0, &a1), (&b0, &b1));
                 (Segment::new(a0, a1).point_at(&on_a) + Segment::new(b0, b1).point_at(&on_b)) * 0.5
             }
@@ -132,74 +175,70 @@ impl<'a> PairFrame<'a> {
 
     /// The facet of least overlap among `facet` and its neighbours on the Minkowski difference
     /// (across each of its edges; for a face also the faces of the same body across its
-    /// edges). Each edge of b is rotated into a's frame once.
-    fn best_neighbour(&self, facet: &Facet) -> Facet {
+    /// edges), and the survey of them. Each edge of b is rotated into a's frame once.
+    fn best_neighbour(&self, facet: &Facet) -> Round {
         let (ta, tb) = (&self.a.topology, &self.b.topology);
-        let mut best = *facet;
-        let mut consider = |candidate: Option<Facet>| {
-            if let Some(c) = candidate.filter(|c| c.overlap < best.overlap) {
-                best = c;
-            }
-        };
+        let mut round = Round { best: *facet, survey: Survey::EMPTY };
         match facet.feature {
             Feature::Unknown => {}
             Feature::FaceA(f) => {
                 for &e in ta.face_edges(f as usize) {
-                    consider(Some(self.face_a(other_face(&self.a.edges[e as usize], f), Some(facet.support))));
+                    round.face(self.face_a(other_face(&self.a.edges[e as usize], f), Some(facet.support)));
                 }
                 for &e in tb.vertex_edges(facet.support as usize) {
                     let eb = self.edge_b(e);
                     for &ea in ta.face_edges(f as usize) {
-                        consider(edge_pair(&self.edge_a(ea), &eb));
+                        round.edges(edge_test(&self.edge_a(ea), &eb));
                     }
                 }
             }
             Feature::FaceB(g) => {
                 for &e in tb.face_edges(g as usize) {
-                    consider(Some(self.face_b(other_face(&self.b.edges[e as usize], g), Some(facet.support))));
+                    round.face(self.face_b(other_face(&self.b.edges[e as usize], g), Some(facet.support)));
                     let eb = self.edge_b(e);
                     for &ea in ta.vertex_edges(facet.support as usize) {
-                        consider(edge_pair(&self.edge_a(ea), &eb));
+                        round.edges(edge_test(&self.edge_a(ea), &eb));
                     }
                 }
             }
             Feature::Edges(ea, eb) => {
                 let (record_a, record_b) = (&self.a.edges[ea as usize], &self.b.edges[eb as usize]);
                 for f in record_a.faces {
-                    consider(Some(self.face_a(f, Some(record_b.ends[0]))));
+                    round.face(self.face_a(f, Some(record_b.ends[0])));
                 }
                 for g in record_b.faces {
-                    consider(Some(self.face_b(g, Some(record_a.ends[0]))));
+                    round.face(self.face_b(g, Some(record_a.ends[0])));
                 }
                 let (edge_a, edge_b) = (self.edge_a(ea), self.edge_b(eb));
+                round.survey.edges(&edge_test(&edge_a, &edge_b));
                 for v in record_b.ends {
                     for &e in tb.vertex_edges(v as usize).iter().filter(|&&e| e != eb) {
-                        consider(edge_pair(&edge_a, &self.edge_b(e)));
+                        round.edges(edge_test(&edge_a, &self.edge_b(e)));
                     }
                 }
                 for v in record_a.ends {
                     for &e in ta.vertex_edges(v as usize).iter().filter(|&&e| e != ea) {
-                        consider(edge_pair(&self.edge_a(e), &edge_b));
+                        round.edges(edge_test(&self.edge_a(e), &edge_b));
                     }
                 }
             }
         }
-        best
+        round
     }
 
     /// The facet of least overlap reached by steps to a neighbour of strictly less overlap,
     /// from `start` (with the other body's support searched from `near`, the facet's last
     /// support), or if that is no longer a facet (an edge pair whose arcs stopped crossing)
-    /// from the face best aligned with `axis` (a -> b, a's frame); `None` if the walk does not
-    /// settle.
-    pub fn walk(&self, start: Feature, near: Option<u32>, axis: Vec3) -> Option<Facet> {
+    /// from the face best aligned with `axis` (a -> b, a's frame), with the survey of its
+    /// neighbours; `None` if the walk does not settle.
+    pub fn walk(&self, start: Feature, near: Option<u32>, axis: Vec3) -> Option<(Facet, Survey)> {
         let mut current = self.evaluate(start, near).or_else(|| self.evaluate(self.start(axis), None))?;
         for _ in 0..MAX_STEPS {
-            let best = self.best_neighbour(&current);
-            if best.feature == current.feature {
-                return Some(current);
+            let round = self.best_neighbour(&current);
+            if round.best.feature == current.feature {
+                return Some((current, round.survey));
             }
-            current = best;
+            current = round.best;
         }
         None
     }
@@ -218,10 +257,62 @@ fn other_face(edge: &EdgeRecord, f: u32) -> u32 {
     if edge.faces[0] == f { edge.faces[1] } else { edge.faces[0] }
 }
 
-/// An edge with what the Minkowski-face test needs, in a's frame: its two faces' outward
-/// normals, their cross product (along the edge) and one end point.
-#[derive(Clone, Copy, Debug)]
-struct Edge {
+/// What a round of the walk saw around a facet, for keeping it ([`super::kept_facet`]): how far
+/// the overlaps of its neighbours lie above its own, and how far b may turn relative to a
+/// before an edge-pair test among the facet and its neighbours can change its outcome.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Survey {
+    /// Least overlap among the neighbours that are facets (m; ∞ if none).
+    pub neighbour_overlap: f64,
+    /// Least sine of the angle between the two edges of an edge-pair facet among the facet and
+    /// its neighbours (∞ if there is none).
+    pub edge_sine: f64,
+    /// Least change of rotation (Frobenius norm of ΔR) at which one of the edge-pair tests of
+    /// the facet and its neighbours may change its outcome (∞ if there are none).
+    pub turn: f64,
+}
+
+impl Survey {
+    /// Nothing seen.
+    const EMPTY: Survey = Survey { neighbour_overlap: f64::INFINITY, edge_sine: f64::INFINITY, turn: f64::INFINITY };
+
+    /// Record an edge-pair test.
+    fn edges(&mut self, test: &EdgeTest) {
+        self.turn = self.turn.min(test.turn);
+        if test.facet.is_some() {
+            self.edge_sine = self.edge_sine.min(test.sine);
+        }
+    }
+}
+
+/// One round of the walk: the best facet so far and the survey.
+struct Round {
+    best: Facet,
+    survey: Survey,
+}
+
+impl Round {
+    /// A neighbour that is a facet.
+    fn face(&mut self, candidate: Facet) {
+        self.survey.neighbour_overlap = self.survey.neighbour_overlap.min(candidate.overlap);
+        if candidate.overlap < self.best.overlap {
+            self.best = candidate;
+        }
+    }
+
+    /// A neighbour edge pair, a facet or not.
+    fn edges(&mut self, test: EdgeTest) {
+        self.survey.edges(&test);
+        if let Some(c) = test.facet {
+            self.face(c);
+        }
+    }
+}
+
+/// An edge with what the Minkowski-face test needs, in one body's frame (a's, once placed):
+/// its two faces' outward normals, their cross product (along the edge) and one end point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Edge {
     index: u32,
     n0: Vec3,
     n1: Vec3,
@@ -229,22 +320,58 @@ struct Edge {
     point: Vec3,
 }
 
-/// The facet of edge `a` of body a and edge `b` of body b, if their arcs on the Gauss map
-/// cross (each arc joins the normals of the edge's two faces, b's negated): Gregorius's test
-/// (GDC 2013) — b's normals on opposite sides of the plane of a's arc, a's on opposite sides
-/// of that of b's, and the arcs in the same hemisphere — written with the edge directions
-/// u = n0 × n1: (b0·u_a)(b1·u_a) < 0, (a0·u_b)(a1·u_b) < 0, (b0·u_a)(a1·u_b) < 0. The axis
-/// u_a × u_b is turned to a's side of the arc (towards n0 + n1 of a); the overlap is then
-/// axis · (p_a − p_b), the two edges being the supports along it.
-fn edge_pair(a: &Edge, b: &Edge) -> Option<Facet> {
+impl Edge {
+    /// Edge `index` from its record, in its body's frame.
+    pub(super) fn of(record: &EdgeRecord, index: u32) -> Edge {
+        Edge { index, n0: record.normals[0], n1: record.normals[1], direction: record.direction, point: record.point }
+    }
+}
+
+/// The outcome of the Minkowski-face test of two edges, and how far it is from changing.
+struct EdgeTest {
+    /// The facet, if the edges' arcs cross.
+    facet: Option<Facet>,
+    /// The least change of rotation of b relative to a (Frobenius norm of ΔR) at which the
+    /// outcome can change: each product of the test keeps its sign while both its factors do,
+    /// and a factor n_b·u_a (n_a·R u_b) changes by at most ‖ΔR‖ |u_a| (‖ΔR‖ |u_b|).
+    turn: f64,
+    /// The sine of the angle between the edges.
+    sine: f64,
+}
+
+/// The Minkowski-face test of edge `a` of body a and edge `b` of body b, both in a's frame:
+/// their arcs on the Gauss map cross (each arc joins the normals of the edge's two faces, b's
+/// negated) if b's normals lie on opposite sides of the plane of a's arc, a's on opposite
+/// sides of that of b's, and the arcs in the same hemisphere (Gregorius, GDC 2013), written
+/// with the edge directions u = n0 × n1: (b0·u_a)(b1·u_a) < 0, (a0·u_b)(a1·u_b) < 0,
+/// (b0·u_a)(a1·u_b) < 0. The axis u_a × u_b is turned to a's side of the arc (towards n0 + n1
+/// of a); the overlap is then axis · (p_a − p_b), the two edges being the supports along it.
+fn edge_test(a: &Edge, b: &Edge) -> EdgeTest {
     let (b0, b1) = (b.n0.dot(a.direction), b.n1.dot(a.direction));
     let (a0, a1) = (a.n0.dot(b.direction), a.n1.dot(b.direction));
-    if b0 * b1 >= 0.0 || a0 * a1 >= 0.0 || b0 * a1 >= 0.0 {
-        return None;
+    let (length_a, length_b) = (a.direction.length(), b.direction.length());
+    // The rotation at which each factor may change its sign.
+    let (tb0, tb1, ta0, ta1) = (b0.abs() / length_a, b1.abs() / length_a, a0.abs() / length_b, a1.abs() / length_b);
+    let cross = a.direction.cross(b.direction);
+    let sine = cross.length() / (length_a * length_b);
+    let (crossing_b, crossing_a, same_side) = (b0 * b1 < 0.0, a0 * a1 < 0.0, b0 * a1 < 0.0);
+    if !(crossing_b && crossing_a && same_side) {
+        // Not a facet while one failing condition keeps failing.
+        let failing = |holds: bool, t: f64| if holds { 0.0 } else { t };
+        let turn = failing(crossing_b, tb0.min(tb1)).max(failing(crossing_a, ta0.min(ta1))).max(failing(same_side, tb0.min(ta1)));
+        return EdgeTest { facet: None, turn, sine };
     }
-    let axis = a.direction.cross(b.direction).try_normalize()?;
+    let turn = tb0.min(tb1).min(ta0).min(ta1);
+    let Some(axis) = cross.try_normalize() else {
+        return EdgeTest { facet: None, turn: 0.0, sine };
+    };
     let axis = if axis.dot(a.n0 + a.n1) < 0.0 { -axis } else { axis };
-    Some(Facet { feature: Feature::Edges(a.index, b.index), axis, overlap: axis.dot(a.point - b.point), support: 0 })
+    EdgeTest { facet: Some(Facet { feature: Feature::Edges(a.index, b.index), axis, overlap: axis.dot(a.point - b.point), support: 0 }), turn, sine }
+}
+
+/// [`edge_test`]'s facet.
+pub(super) fn edge_pair(a: &Edge, b: &Edge) -> Option<Facet> {
+    edge_test(a, b).facet
 }
 
 /// The least overlap over every face of a, every face of b and every edge pair that is a
@@ -302,6 +429,35 @@ mod tests {
     }
 
     #[test]
+    fn an_edge_pair_test_keeps_its_outcome_for_turns_below_its_bound() {
+        // Every edge of a against every edge of b at a random relative rotation, then b turned
+        // further by a random rotation with ‖ΔR‖ just below the test's bound.
+        let (a, b) = (rock(3, 0.2), rock(4, 0.2));
+        let (mut tested, mut facets) = (0, 0);
+        for k in 0..4 {
+            let r0 = turn(k as f64 + 0.25);
+            let frame = PairFrame::new(&a, &b, Mat3::from_quat(r0), Vec3::ZERO);
+            for ea in 0..a.edges.len() as u32 {
+                for eb in (0..b.edges.len() as u32).step_by(3) {
+                    let test = edge_test(&frame.edge_a(ea), &frame.edge_b(eb));
+                    // ‖M − I‖_F = 2√2 sin(φ/2) for a rotation M by φ.
+                    if !(test.turn < 2.0 * 2f64.sqrt()) || test.turn == 0.0 {
+                        continue;
+                    }
+                    let phi = 2.0 * (0.999 * test.turn / (2.0 * 2f64.sqrt())).asin();
+                    let spin = Rot3::from_axis_angle(turn(ea as f64 + 0.1 * eb as f64) * Vec3::X, phi);
+                    let turned = PairFrame::new(&a, &b, Mat3::from_quat(spin * r0), Vec3::ZERO);
+                    let after = edge_test(&turned.edge_a(ea), &turned.edge_b(eb));
+                    assert_eq!(after.facet.is_some(), test.facet.is_some(), "edges {ea}, {eb}: bound {}", test.turn);
+                    tested += 1;
+                    facets += usize::from(test.facet.is_some());
+                }
+            }
+        }
+        assert!(tested > 10000 && facets > 100, "{tested} pairs tested, {facets} of them facets");
+    }
+
+    #[test]
     fn a_walk_from_the_best_aligned_face_finds_the_least_overlap_of_all_facets() {
         let trials = 60;
         let mut missed = 0;
@@ -311,7 +467,7 @@ mod tests {
             let depth = 1e-5 * (1 + k % 50) as f64;
             let (frame, _) = placed_at_depth(&a, &b, turn(k as f64), Vec3::ZERO, dir, depth, (0.0, a.bounding_radius + b.bounding_radius));
             let exact = brute_force(&frame);
-            let walked = frame.walk(Feature::Unknown, None, dir).expect("settles");
+            let (walked, _) = frame.walk(Feature::Unknown, None, dir).expect("settles");
             assert!(walked.overlap >= exact - 1e-15, "no facet overlaps less than the depth");
             missed += usize::from(walked.overlap > exact + 1e-15);
         }
@@ -324,7 +480,7 @@ mod tests {
         let dir = Vec3::new(0.3, -0.5, 0.8).normalize();
         let side = Vec3::new(-dir.y, dir.x, 0.0).normalize();
         let (start, mut s) = placed_at_depth(&a, &b, Rot3::IDENTITY, Vec3::ZERO, dir, 2e-4, (0.0, 0.4));
-        let first = start.walk(Feature::Unknown, None, dir).unwrap();
+        let (first, _) = start.walk(Feature::Unknown, None, dir).unwrap();
         let (mut feature, mut near, mut axis, mut changes) = (first.feature, first.support, first.axis, 0);
         for step in 1..=300 {
             // b turns (0.003 rad per step) and slides sideways (0.1 mm per step) over a, its
@@ -333,7 +489,7 @@ mod tests {
             let depth = 2e-4 + 1e-4 * (step as f64 * 0.05).sin();
             let frame;
             (frame, s) = placed_at_depth(&a, &b, q, side * (1e-4 * step as f64), dir, depth, (s - 0.01, s + 0.01));
-            let walked = frame.walk(feature, Some(near), axis).expect("settles");
+            let (walked, _) = frame.walk(feature, Some(near), axis).expect("settles");
             let exact = brute_force(&frame);
             assert!((walked.overlap - exact).abs() <= 1e-15, "step {step}: walked {} against {exact}", walked.overlap);
             changes += usize::from(walked.feature != feature);

@@ -1,6 +1,7 @@
 //! The narrow-phase interface: how two placed convex shapes (or a shape and a plane) touch.
 //! One trait so a faster specialised implementation can replace the default one.
 use super::feature_walk::Feature;
+use super::kept_facet::KeptFacet;
 use super::shape::{AlignedFace, ContactShape};
 use crate::math::{Rot3, Vec3};
 
@@ -57,6 +58,8 @@ pub struct PairCache {
     /// The faces of a and b best aligned with the contact normal (a's with n, b's with −n),
     /// kept for the contact point.
     pub aligned: [AlignedFace; 2],
+    /// The facet with what it is computed from and what certifies it, while touching.
+    pub kept: KeptFacet,
 }
 
 /// Contact detection between convex bodies and against planes.

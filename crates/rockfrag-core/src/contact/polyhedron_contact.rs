@@ -27,6 +27,7 @@
 //! the same point and the opposite normal.
 use super::clip::Polygon;
 use super::feature_walk::{Facet, Feature, PairFrame};
+use super::kept_facet::KeptFacet;
 use super::plane_contact::SMOOTH_MAX_EXPONENT;
 use super::narrow_phase::{ContactGeometry, PairCache, Placed};
 use crate::math::{Mat3, Pose3, Vec3};
@@ -76,8 +77,12 @@ fn pair_frame<'s>(a: &Placed<'s>, b: &Placed<'s>) -> PairFrame<'s> {
 /// Contact between a and b (see the module doc).
 pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option<ContactGeometry> {
     if cache.touching && cache.feature != Feature::Unknown {
-        if let Some(facet) = pair_frame(&a, &b).walk(cache.feature, Some(cache.support), a.orientation.inverse() * cache.axis) {
-            return facet_contact(a, b, facet, cache);
+        let frame = pair_frame(&a, &b);
+        if let Some(facet) = cache.kept.facet(&frame) {
+            return facet_contact(a, b, &frame, facet, cache.kept, cache);
+        }
+        if let Some((facet, survey)) = frame.walk(cache.feature, Some(cache.support), a.orientation.inverse() * cache.axis) {
+            return facet_contact(a, b, &frame, facet, KeptFacet::new(&frame, &facet, &survey), cache);
         }
     }
     if cache.axis != Vec3::ZERO && !cache.touching {
@@ -104,8 +109,9 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
                 cache.clearance = -overlap;
                 return None;
             }
-            match pair_frame(&a, &b).walk(Feature::Unknown, None, n1) {
-                Some(facet) if (facet.overlap - overlap).abs() <= EPA_AGREEMENT => facet_contact(a, b, facet, cache),
+            let frame = pair_frame(&a, &b);
+            match frame.walk(Feature::Unknown, None, n1) {
+                Some((facet, survey)) if (facet.overlap - overlap).abs() <= EPA_AGREEMENT => facet_contact(a, b, &frame, facet, KeptFacet::new(&frame, &facet, &survey), cache),
                 _ => {
                     let witness_mid = pose_a * ((p1 + p2) * 0.5);
                     let point = clipped_centre(a, b, normal, None, &mut cache.aligned).unwrap_or(witness_mid);
@@ -124,22 +130,22 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
     }
 }
 
-/// The contact given by a facet of the feature walk, and the cache for the next step: apart
-/// (clearance −overlap) or touching at this facet.
-fn facet_contact(a: Placed, b: Placed, facet: Facet, cache: &mut PairCache) -> Option<ContactGeometry> {
+/// The contact given by a facet of the feature walk (in `frame`, kept as `kept`), and the cache
+/// for the next step: apart (clearance −overlap) or touching at this facet.
+fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: KeptFacet, cache: &mut PairCache) -> Option<ContactGeometry> {
     let normal = a.orientation * facet.axis;
     cache.axis = normal;
     if facet.overlap <= 0.0 {
         (cache.touching, cache.feature, cache.clearance) = (false, Feature::Unknown, -facet.overlap);
         return None;
     }
-    (cache.touching, cache.feature, cache.support, cache.clearance) = (true, facet.feature, facet.support, 0.0);
+    (cache.touching, cache.feature, cache.support, cache.clearance, cache.kept) = (true, facet.feature, facet.support, 0.0, kept);
     let face = match facet.feature {
         Feature::FaceA(f) => Some((true, f as usize)),
         Feature::FaceB(g) => Some((false, g as usize)),
         _ => None,
     };
-    let point = clipped_centre(a, b, normal, face, &mut cache.aligned).unwrap_or_else(|| a.to_world(pair_frame(&a, &b).witness_mid(&facet)));
+    let point = clipped_centre(a, b, normal, face, &mut cache.aligned).unwrap_or_else(|| a.to_world(kept.witness_mid(frame, &facet)));
     Some(ContactGeometry { normal, overlap: facet.overlap, point, force_factor: 1.0 })
 }
 

@@ -181,6 +181,15 @@ impl ContactShape {
         }
     }
 
+    /// The least turn of the direction `d` (unit, |Δd| ≤ the turn) at which a neighbour of
+    /// vertex `v` could reach v's v · d: the least (v − w) · d / |v − w| over its neighbours w
+    /// (each difference changes by at most |v − w| |Δd|). While d turns less, `v` stays the
+    /// only maximum of its neighbourhood, and so (convexity) the support vertex.
+    pub fn support_turn(&self, v: usize, d: Vec3) -> f64 {
+        let p = self.vertices[v];
+        self.topology.vertex_neighbours(v).iter().map(|&w| p - self.vertices[w as usize]).map(|e| e.dot(d) / e.length()).fold(f64::INFINITY, f64::min)
+    }
+
     /// The face whose normal is most aligned with `d` (body frame; the lowest index among
     /// equal alignments), with its alignment n·d.
     pub fn most_aligned_face(&self, d: Vec3) -> (usize, f64) {
@@ -250,5 +259,26 @@ mod tests {
             reuses += usize::from(kept == reused);
         }
         assert!(reuses > 100 && reuses < 1000, "{reuses} of 1000 queries reused the kept face: both ways must be tested");
+    }
+
+    #[test]
+    fn the_support_vertex_stays_for_turns_below_its_bound() {
+        let shape = ContactShape::new(&crate::geometry::random_rock(0.2, 9, &crate::geometry::RockParams::default()).unwrap()).unwrap();
+        let mut state = 3u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..2000 {
+            let d = Vec3::new(next(), next(), next()).normalize();
+            let (v, _) = shape.support_vertex(d);
+            let bound = shape.support_turn(v, d);
+            assert!(bound >= 0.0);
+            // d turned by just less than the bound, towards a random side.
+            let side = Vec3::new(next(), next(), next()).reject_from(d).normalize();
+            let phi = 2.0 * (0.999 * bound.min(1.0) / 2.0).asin();
+            let turned = d * phi.cos() + side * phi.sin();
+            assert_eq!(shape.support_vertex(turned).0, v, "bound {bound}");
+        }
     }
 }
