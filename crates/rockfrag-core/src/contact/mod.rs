@@ -4,6 +4,7 @@ pub mod broad_phase;
 pub mod clip;
 pub mod feature_walk;
 pub mod history;
+pub mod kept_faces;
 pub mod kept_facet;
 pub mod narrow_phase;
 pub mod normal_law;

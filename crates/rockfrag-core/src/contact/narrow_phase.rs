@@ -1,6 +1,7 @@
 //! The narrow-phase interface: how two placed convex shapes (or a shape and a plane) touch.
 //! One trait so a faster specialised implementation can replace the default one.
 use super::feature_walk::Feature;
+use super::kept_faces::KeptFaces;
 use super::kept_facet::KeptFacet;
 use super::shape::{AlignedFace, ContactShape};
 use crate::math::{Rot3, Vec3};
@@ -60,6 +61,8 @@ pub struct PairCache {
     pub aligned: [AlignedFace; 2],
     /// The facet with what it is computed from and what certifies it, while touching.
     pub kept: KeptFacet,
+    /// The faces of the contact point, kept with their points.
+    pub faces: KeptFaces,
 }
 
 /// Contact detection between convex bodies and against planes.

@@ -27,6 +27,7 @@
 //! the same point and the opposite normal.
 use super::clip::Polygon;
 use super::feature_walk::{Facet, Feature, PairFrame};
+use super::kept_faces::{FaceChoice, FaceLoop, KeptFaces, ShapeFace};
 use super::kept_facet::KeptFacet;
 use super::plane_contact::SMOOTH_MAX_EXPONENT;
 use super::narrow_phase::{ContactGeometry, PairCache, Placed};
@@ -114,7 +115,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
                 Some((facet, survey)) if (facet.overlap - overlap).abs() <= EPA_AGREEMENT => facet_contact(a, b, &frame, facet, KeptFacet::new(&frame, &facet, &survey), cache),
                 _ => {
                     let witness_mid = pose_a * ((p1 + p2) * 0.5);
-                    let point = clipped_centre(a, b, normal, None, &mut cache.aligned).unwrap_or(witness_mid);
+                    let point = clipped_centre(a, b, normal, None, &mut cache.aligned, &mut cache.faces).unwrap_or(witness_mid);
                     cache.touching = true;
                     Some(ContactGeometry { normal, overlap, point, force_factor: 1.0 })
                 }
@@ -145,7 +146,7 @@ fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: Ke
         Feature::FaceB(g) => Some((false, g as usize)),
         _ => None,
     };
-    let point = clipped_centre(a, b, normal, face, &mut cache.aligned).unwrap_or_else(|| a.to_world(kept.witness_mid(frame, &facet)));
+    let point = clipped_centre(a, b, normal, face, &mut cache.aligned, &mut cache.faces).unwrap_or_else(|| a.to_world(kept.witness_mid(frame, &facet)));
     Some(ContactGeometry { normal, overlap: facet.overlap, point, force_factor: 1.0 })
 }
 
@@ -153,38 +154,48 @@ fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: Ke
 /// `face`: the facet's face when the walk's facet is one (a's face: true), which is then the
 /// face best aligned with the normal, and the reference face. The best aligned faces are
 /// looked up through `aligned` (a's with the normal, b's against it): the incident face is the
-/// other body's.
-fn clipped_centre(a: Placed, b: Placed, normal: Vec3, face: Option<(bool, usize)>, aligned: &mut [AlignedFace; 2]) -> Option<Vec3> {
+/// other body's. The two faces' data are taken from `kept` when it holds them.
+fn clipped_centre(a: Placed, b: Placed, normal: Vec3, face: Option<(bool, usize)>, aligned: &mut [AlignedFace; 2], kept: &mut KeptFaces) -> Option<Vec3> {
     let [kept_a, kept_b] = aligned;
     let mut best_a = || a.shape.most_aligned_face_kept(a.orientation.inverse() * normal, kept_a);
     let mut best_b = || b.shape.most_aligned_face_kept(b.orientation.inverse() * -normal, kept_b);
-    let (reference, ref_face, incident, inc_face) = match face {
-        Some((true, f)) => (a, f, b, best_b().0),
-        Some((false, g)) => (b, g, a, best_a().0),
+    let (reference_is_a, ref_face, inc_face) = match face {
+        Some((true, f)) => (true, f, best_b().0),
+        Some((false, g)) => (false, g, best_a().0),
         None => {
             let ((fa, align_a), (fb, align_b)) = (best_a(), best_b());
-            if align_a >= align_b { (a, fa, b, fb) } else { (b, fb, a, fa) }
+            if align_a >= align_b { (true, fa, fb) } else { (false, fb, fa) }
         }
     };
-    POLYGON.with_borrow_mut(|polygon| clip_and_weigh(polygon, reference, ref_face, incident, inc_face))
+    let (reference, incident) = if reference_is_a { (a, b) } else { (b, a) };
+    let choice = FaceChoice { reference_is_a, reference: ref_face as u32, incident: inc_face as u32 };
+    POLYGON.with_borrow_mut(|polygon| match kept.get(choice, reference.shape, incident.shape) {
+        Some((n, offset, ref_loop, inc_loop)) => clip_and_weigh(polygon, reference, n, offset, ref_loop, incident, inc_loop),
+        None => {
+            let faces = (ShapeFace { shape: reference.shape, face: ref_face }, ShapeFace { shape: incident.shape, face: inc_face });
+            let (n, offset) = (reference.shape.face_normals[ref_face], reference.shape.face_offsets[ref_face]);
+            clip_and_weigh(polygon, reference, n, offset, &faces.0, incident, &faces.1)
+        }
+    })
 }
 
-/// The weighted centre of incident face `inc_face` clipped by reference face `ref_face` (see
-/// `clipped_centre`), in `polygon`.
-fn clip_and_weigh(polygon: &mut Polygon, reference: Placed, ref_face: usize, incident: Placed, inc_face: usize) -> Option<Vec3> {
+/// The weighted centre of the incident face `inc_loop` clipped by the reference face
+/// `ref_loop` with outward normal `n` and plane offset `offset` (see `clipped_centre`; each
+/// in its body's frame), in `polygon`.
+fn clip_and_weigh(polygon: &mut Polygon, reference: Placed, n: Vec3, offset: f64, ref_loop: &impl FaceLoop, incident: Placed, inc_loop: &impl FaceLoop) -> Option<Vec3> {
     polygon.clear();
-    let ref_normal = reference.orientation * reference.shape.face_normals[ref_face];
-    let ref_offset = ref_normal.dot(reference.position) + reference.shape.face_offsets[ref_face];
-    for &v in incident.shape.face(inc_face) {
-        if !polygon.push(incident.to_world(incident.shape.vertices[v])) {
+    let ref_normal = reference.orientation * n;
+    let ref_offset = ref_normal.dot(reference.position) + offset;
+    for k in 0..inc_loop.vertex_count() {
+        if !polygon.push(incident.to_world(inc_loop.vertex(k))) {
             return None;
         }
     }
-    let loop_ = reference.shape.face(ref_face);
-    let centre = loop_.iter().map(|&v| reference.to_world(reference.shape.vertices[v])).fold(Vec3::ZERO, |s, p| s + p) / loop_.len() as f64;
-    for (k, &v) in loop_.iter().enumerate() {
-        let p = reference.to_world(reference.shape.vertices[v]);
-        let q = reference.to_world(reference.shape.vertices[loop_[(k + 1) % loop_.len()]]);
+    let count = ref_loop.vertex_count();
+    let centre = (0..count).map(|k| reference.to_world(ref_loop.vertex(k))).fold(Vec3::ZERO, |s, p| s + p) / count as f64;
+    for k in 0..count {
+        let p = reference.to_world(ref_loop.vertex(k));
+        let q = reference.to_world(ref_loop.vertex((k + 1) % count));
         let mut side = (q - p).cross(ref_normal);
         if side.dot(centre - p) > 0.0 {
             side = -side;
@@ -308,6 +319,50 @@ mod tests {
             }
         }
         assert!(walked >= 50, "only {walked} steps were walked");
+    }
+
+    #[test]
+    fn kept_facets_and_faces_give_the_contact_of_a_fresh_walk_bit_for_bit() {
+        // b rests on a and creeps (slowly, then faster): the pair's kept facet and faces give
+        // the same contact, bit for bit, as the same cache with nothing kept.
+        let (ra, rb) = (rock(17), rock(18));
+        let a = placed(&ra, Vec3::ZERO, Rot3::IDENTITY);
+        let mut start = PairCache::default();
+        let (mut s, mut far) = (0.0, 0.5);
+        for _ in 0..50 {
+            let mid = 0.5 * (s + far);
+            match polyhedron_contact(a, placed(&rb, Vec3::new(0.0, 0.0, mid), Rot3::IDENTITY), &mut PairCache::default()) {
+                Some(g) if g.overlap > 2e-4 => s = mid,
+                _ => far = mid,
+            }
+        }
+        assert!(polyhedron_contact(a, placed(&rb, Vec3::new(0.0, 0.0, s), Rot3::IDENTITY), &mut start).is_some());
+        let (mut cache, mut facets_kept, mut faces_kept, mut steps, mut changes) = (start, 0, 0, 0, 0);
+        let (mut position, mut angle) = (Vec3::new(0.0, 0.0, s), 0.0);
+        for step in 1..4000 {
+            // Creeping, then rolling over a.
+            let speed = [1e-7, 2e-6, 1e-5][step / 1500];
+            position += Vec3::new(speed, 0.5 * speed, 0.0);
+            angle += 300.0 * speed;
+            let b = placed(&rb, position, Rot3::from_rotation_x(angle));
+            let mut fresh = cache;
+            (fresh.kept, fresh.faces, fresh.aligned) = Default::default();
+            let (before_kept, before_faces, before_feature) = (cache.kept, cache.faces, cache.feature);
+            let kept = polyhedron_contact(a, b, &mut cache);
+            let walked = polyhedron_contact(a, b, &mut fresh);
+            let bits = |g: Option<ContactGeometry>| g.map(|g| (g.overlap.to_bits(), g.normal.to_array().map(f64::to_bits), g.point.to_array().map(f64::to_bits)));
+            assert_eq!(bits(kept), bits(walked), "step {step}");
+            assert_eq!((cache.feature, cache.support, cache.touching), (fresh.feature, fresh.support, fresh.touching), "step {step}");
+            // The overlap kept near 0.2 mm, oscillating by 0.05 mm.
+            position.z += kept.map_or(-1e-5, |g| g.overlap - 2e-4 - 5e-5 * (0.003 * step as f64).sin());
+            steps += usize::from(kept.is_some());
+            changes += usize::from(cache.feature != before_feature);
+            facets_kept += usize::from(kept.is_some() && cache.kept == before_kept);
+            faces_kept += usize::from(kept.is_some() && cache.faces == before_faces);
+        }
+        assert!(steps > 3500 && changes >= 20, "touching in only {steps} steps, {changes} facet changes");
+        assert!(facets_kept > 500 && facets_kept < steps, "the facet was kept in {facets_kept} of {steps} steps: both ways must be tested");
+        assert!(faces_kept > 3000 && faces_kept < steps, "the faces were kept in {faces_kept} of {steps} steps: both ways must be tested");
     }
 
     #[test]

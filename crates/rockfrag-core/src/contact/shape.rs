@@ -70,6 +70,8 @@ pub struct EdgeRecord {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AlignedFace {
     face: u32,
+    /// Its normal (so that a kept face is not read from the shape).
+    normal: Vec3,
     direction: Vec3,
     margin: f64,
 }
@@ -77,7 +79,7 @@ pub struct AlignedFace {
 impl Default for AlignedFace {
     /// Nothing kept: the next query scans.
     fn default() -> Self {
-        AlignedFace { face: 0, direction: Vec3::ZERO, margin: -1.0 }
+        AlignedFace { face: 0, normal: Vec3::ZERO, direction: Vec3::ZERO, margin: -1.0 }
     }
 }
 
@@ -203,12 +205,11 @@ impl ContactShape {
     /// the scan computes it) and scanned and kept otherwise.
     pub fn most_aligned_face_kept(&self, d: Vec3, kept: &mut AlignedFace) -> (usize, f64) {
         if 2.0 * (d - kept.direction).length() + 1e-12 < kept.margin {
-            let f = kept.face as usize;
-            return (f, self.face_normals[f].dot(d));
+            return (kept.face as usize, kept.normal.dot(d));
         }
         let (f, best) = self.most_aligned_face(d);
         let second = self.face_normals.iter().enumerate().filter(|&(g, _)| g != f).map(|(_, n)| n.dot(d)).fold(f64::NEG_INFINITY, f64::max);
-        *kept = AlignedFace { face: f as u32, direction: d, margin: best - second };
+        *kept = AlignedFace { face: f as u32, normal: self.face_normals[f], direction: d, margin: best - second };
         (f, best)
     }
 }

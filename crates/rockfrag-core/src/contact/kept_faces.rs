@@ -1,0 +1,105 @@
+//! The two faces of a touching pair's contact point (the reference face and the incident face
+//! it clips, see `polyhedron_contact`), kept in the pair with the points they are computed
+//! from, so that while the pair keeps the same two faces its contact point reads nothing of
+//! the shapes (on a bed of thousands of shapes each read of a face loop and its vertices is a
+//! cache miss). Faces of up to [`KEPT_LOOP`] vertices are kept (every face of a default rock
+//! is a triangle); larger ones are read from their shapes each time.
+use super::shape::ContactShape;
+use crate::math::Vec3;
+
+/// Most vertices of a kept face loop.
+pub const KEPT_LOOP: usize = 4;
+
+/// A face's vertex loop, in its body's frame.
+pub trait FaceLoop {
+    /// Its vertices, in loop order.
+    fn vertex_count(&self) -> usize;
+    /// Vertex `k` of the loop.
+    fn vertex(&self, k: usize) -> Vec3;
+}
+
+/// Face `face` of `shape`, read from the shape.
+pub struct ShapeFace<'s> {
+    /// The shape.
+    pub shape: &'s ContactShape,
+    /// The face.
+    pub face: usize,
+}
+
+impl FaceLoop for ShapeFace<'_> {
+    fn vertex_count(&self) -> usize {
+        self.shape.face(self.face).len()
+    }
+
+    fn vertex(&self, k: usize) -> Vec3 {
+        self.shape.vertices[self.shape.face(self.face)[k]]
+    }
+}
+
+/// A face loop kept by value.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct KeptLoop {
+    count: u8,
+    points: [Vec3; KEPT_LOOP],
+}
+
+impl KeptLoop {
+    /// A copy of `face`, `None` if it has more than [`KEPT_LOOP`] vertices.
+    fn of(face: &ShapeFace) -> Option<KeptLoop> {
+        let count = face.vertex_count();
+        (count <= KEPT_LOOP).then(|| KeptLoop { count: count as u8, points: std::array::from_fn(|k| if k < count { face.vertex(k) } else { Vec3::ZERO }) })
+    }
+}
+
+impl FaceLoop for KeptLoop {
+    fn vertex_count(&self) -> usize {
+        self.count as usize
+    }
+
+    fn vertex(&self, k: usize) -> Vec3 {
+        self.points[k]
+    }
+}
+
+/// Which faces give the contact point: the reference face (of a if `reference_is_a`) and the
+/// incident face of the other body.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FaceChoice {
+    /// Whether the reference face is a's.
+    pub reference_is_a: bool,
+    /// The reference face.
+    pub reference: u32,
+    /// The incident face.
+    pub incident: u32,
+}
+
+/// The reference face's plane and both loops, kept for one [`FaceChoice`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct KeptFaces {
+    /// `None`: nothing kept.
+    choice: Option<FaceChoice>,
+    /// The reference face's outward normal and plane offset, in its body's frame.
+    normal: Vec3,
+    offset: f64,
+    reference: KeptLoop,
+    incident: KeptLoop,
+}
+
+impl KeptFaces {
+    /// The kept faces of `choice`, read from the shapes first if other faces are kept (the
+    /// reference face of `reference`, the incident face of `incident`); `None` if a face has
+    /// more than [`KEPT_LOOP`] vertices (nothing is kept then).
+    pub fn get(&mut self, choice: FaceChoice, reference: &ContactShape, incident: &ContactShape) -> Option<(Vec3, f64, &KeptLoop, &KeptLoop)> {
+        if self.choice != Some(choice) {
+            let (r, i) = (choice.reference as usize, choice.incident as usize);
+            let loops = KeptLoop::of(&ShapeFace { shape: reference, face: r }).zip(KeptLoop::of(&ShapeFace { shape: incident, face: i }));
+            *self = match loops {
+                Some((reference_loop, incident_loop)) => {
+                    KeptFaces { choice: Some(choice), normal: reference.face_normals[r], offset: reference.face_offsets[r], reference: reference_loop, incident: incident_loop }
+                }
+                None => KeptFaces::default(),
+            };
+        }
+        self.choice.map(|_| (self.normal, self.offset, &self.reference, &self.incident))
+    }
+}
