@@ -325,6 +325,11 @@ impl Edge {
     pub(super) fn of(record: &EdgeRecord, index: u32) -> Edge {
         Edge { index, n0: record.normals[0], n1: record.normals[1], direction: record.direction, point: record.point }
     }
+
+    /// Its first end point.
+    pub(super) fn point(&self) -> Vec3 {
+        self.point
+    }
 }
 
 /// The outcome of the Minkowski-face test of two edges, and how far it is from changing.

@@ -40,8 +40,9 @@ enum Kept {
     FaceA { face: u32, normal: Vec3, offset: f64, support: u32, point: Vec3 },
     /// A face of b (normal, offset in b's frame) and a's support vertex.
     FaceB { face: u32, normal: Vec3, offset: f64, support: u32, point: Vec3 },
-    /// An edge of a and an edge of b, each in its body's frame, with their end points.
-    Edges { a: Edge, b: Edge, ends_a: [Vec3; 2], ends_b: [Vec3; 2] },
+    /// An edge of a and an edge of b, each in its body's frame, with their second end points
+    /// (the first is the edge's point).
+    Edges { a: Edge, b: Edge, end_a: Vec3, end_b: Vec3 },
 }
 
 /// A facet with the pose at which it was surveyed and what certifies it (module doc).
@@ -87,8 +88,8 @@ impl KeptFacet {
                 (kept, a.support_turn(v, facet.axis))
             }
             Feature::Edges(ea, eb) => {
-                let ends = |shape: &super::shape::ContactShape, e: u32| shape.topology.edge_vertices[e as usize].map(|v| shape.vertices[v as usize]);
-                let kept = Kept::Edges { a: Edge::of(&a.edges[ea as usize], ea), b: Edge::of(&b.edges[eb as usize], eb), ends_a: ends(a, ea), ends_b: ends(b, eb) };
+                let end = |shape: &super::shape::ContactShape, e: u32| shape.vertices[shape.edges[e as usize].ends[1] as usize];
+                let kept = Kept::Edges { a: Edge::of(&a.edges[ea as usize], ea), b: Edge::of(&b.edges[eb as usize], eb), end_a: end(a, ea), end_b: end(b, eb) };
                 (kept, f64::INFINITY)
             }
         };
@@ -124,7 +125,7 @@ impl KeptFacet {
     pub fn witness_mid(&self, frame: &PairFrame, facet: &Facet) -> Vec3 {
         match self.kept {
             Kept::FaceA { point, .. } | Kept::FaceB { point, .. } => frame.witness_mid_at(facet, [point; 2], [Vec3::ZERO; 2]),
-            Kept::Edges { ends_a, ends_b, .. } => frame.witness_mid_at(facet, ends_a, ends_b),
+            Kept::Edges { a, b, end_a, end_b } => frame.witness_mid_at(facet, [a.point(), end_a], [b.point(), end_b]),
             Kept::Nothing => frame.witness_mid(facet),
         }
     }
