@@ -19,6 +19,7 @@
 //! Hand-written: parry offers SAT only for cuboids and triangles.
 //!
 //! Everything is computed in A's body frame, with B's points mapped by y ↦ r y + t.
+use super::kept_facet::{edge_rate, face_a_rate, face_b_rate, MAX_TURN};
 use super::shape::{ContactShape, EdgeRecord};
 use crate::math::{Mat3, Vec3};
 use parry3d_f64::query::closest_points::closest_points_segment_segment_with_locations_nD;
@@ -130,6 +131,14 @@ impl<'a> PairFrame<'a> {
         (self.a, self.b)
     }
 
+    /// [`face_b_rate`] of a facet that is a face of b: from a's support vertex when no turn
+    /// below the certificate's largest can change it, else from a's bounding sphere.
+    fn face_b_rate(&self, facet: &Facet) -> f64 {
+        let v = facet.support as usize;
+        let reach = if self.a.support_turn(v, facet.axis) >= MAX_TURN { (self.a.vertices[v] - self.t).length() } else { self.a.bounding_radius + self.t.length() };
+        face_b_rate(reach, self.b.bounding_radius)
+    }
+
     /// The facet's axis and overlap, the other body's support searched from vertex `near` if
     /// given; `None` for an edge pair that is not a facet.
     pub fn evaluate(&self, feature: Feature, near: Option<u32>) -> Option<Facet> {
@@ -178,12 +187,12 @@ impl<'a> PairFrame<'a> {
     /// edges), and the survey of them. Each edge of b is rotated into a's frame once.
     fn best_neighbour(&self, facet: &Facet) -> Round {
         let (ta, tb) = (&self.a.topology, &self.b.topology);
-        let mut round = Round { best: *facet, survey: Survey::EMPTY };
+        let mut round = Round { best: *facet, survey: Survey::EMPTY, radius_b: self.b.bounding_radius };
         match facet.feature {
             Feature::Unknown => {}
             Feature::FaceA(f) => {
                 for &e in ta.face_edges(f as usize) {
-                    round.face(self.face_a(other_face(&self.a.edges[e as usize], f), Some(facet.support)));
+                    round.face(self.face_a(other_face(&self.a.edges[e as usize], f), Some(facet.support)), face_a_rate(self.b.bounding_radius));
                 }
                 for &e in tb.vertex_edges(facet.support as usize) {
                     let eb = self.edge_b(e);
@@ -194,7 +203,8 @@ impl<'a> PairFrame<'a> {
             }
             Feature::FaceB(g) => {
                 for &e in tb.face_edges(g as usize) {
-                    round.face(self.face_b(other_face(&self.b.edges[e as usize], g), Some(facet.support)));
+                    let c = self.face_b(other_face(&self.b.edges[e as usize], g), Some(facet.support));
+                    round.face(c, self.face_b_rate(&c));
                     let eb = self.edge_b(e);
                     for &ea in ta.vertex_edges(facet.support as usize) {
                         round.edges(edge_test(&self.edge_a(ea), &eb));
@@ -204,13 +214,13 @@ impl<'a> PairFrame<'a> {
             Feature::Edges(ea, eb) => {
                 let (record_a, record_b) = (&self.a.edges[ea as usize], &self.b.edges[eb as usize]);
                 for f in record_a.faces {
-                    round.face(self.face_a(f, Some(record_b.ends[0])));
+                    round.face(self.face_a(f, Some(record_b.ends[0])), face_a_rate(self.b.bounding_radius));
                 }
                 for g in record_b.faces {
-                    round.face(self.face_b(g, Some(record_a.ends[0])));
+                    let c = self.face_b(g, Some(record_a.ends[0]));
+                    round.face(c, self.face_b_rate(&c));
                 }
                 let (edge_a, edge_b) = (self.edge_a(ea), self.edge_b(eb));
-                round.survey.edges(&edge_test(&edge_a, &edge_b));
                 for v in record_b.ends {
                     for &e in tb.vertex_edges(v as usize).iter().filter(|&&e| e != eb) {
                         round.edges(edge_test(&edge_a, &self.edge_b(e)));
@@ -258,43 +268,39 @@ fn other_face(edge: &EdgeRecord, f: u32) -> u32 {
 }
 
 /// What a round of the walk saw around a facet, for keeping it ([`super::kept_facet`]): how far
-/// the overlaps of its neighbours lie above its own, and how far b may turn relative to a
-/// before an edge-pair test among the facet and its neighbours can change its outcome.
+/// the overlaps of its neighbours lie above its own, how fast they can change with the
+/// relative pose, and how far b may turn relative to a before an edge-pair test among the
+/// neighbours can change its outcome.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Survey {
     /// Least overlap among the neighbours that are facets (m; ∞ if none).
     pub neighbour_overlap: f64,
-    /// Least sine of the angle between the two edges of an edge-pair facet among the facet and
-    /// its neighbours (∞ if there is none).
-    pub edge_sine: f64,
-    /// Least change of rotation (Frobenius norm of ΔR) at which one of the edge-pair tests of
-    /// the facet and its neighbours may change its outcome (∞ if there are none).
+    /// Largest rate among the neighbours that are facets (m; see `kept_facet`).
+    pub rate: f64,
+    /// Least change of rotation (Frobenius norm of ΔR) at which one of the neighbours'
+    /// edge-pair tests may change its outcome, or the axis of one that is a facet turn
+    /// discontinuously (its edges' sine; ∞ if there are none).
     pub turn: f64,
 }
 
 impl Survey {
     /// Nothing seen.
-    const EMPTY: Survey = Survey { neighbour_overlap: f64::INFINITY, edge_sine: f64::INFINITY, turn: f64::INFINITY };
-
-    /// Record an edge-pair test.
-    fn edges(&mut self, test: &EdgeTest) {
-        self.turn = self.turn.min(test.turn);
-        if test.facet.is_some() {
-            self.edge_sine = self.edge_sine.min(test.sine);
-        }
-    }
+    const EMPTY: Survey = Survey { neighbour_overlap: f64::INFINITY, rate: 0.0, turn: f64::INFINITY };
 }
 
-/// One round of the walk: the best facet so far and the survey.
+/// One round of the walk: the best facet so far and the survey of the neighbours.
 struct Round {
     best: Facet,
     survey: Survey,
+    /// b's bounding radius.
+    radius_b: f64,
 }
 
 impl Round {
-    /// A neighbour that is a facet.
-    fn face(&mut self, candidate: Facet) {
+    /// A neighbour that is a facet, with its rate.
+    fn face(&mut self, candidate: Facet, rate: f64) {
         self.survey.neighbour_overlap = self.survey.neighbour_overlap.min(candidate.overlap);
+        self.survey.rate = self.survey.rate.max(rate);
         if candidate.overlap < self.best.overlap {
             self.best = candidate;
         }
@@ -302,9 +308,10 @@ impl Round {
 
     /// A neighbour edge pair, a facet or not.
     fn edges(&mut self, test: EdgeTest) {
-        self.survey.edges(&test);
+        self.survey.turn = self.survey.turn.min(test.turn);
         if let Some(c) = test.facet {
-            self.face(c);
+            self.survey.turn = self.survey.turn.min(test.sine);
+            self.face(c, edge_rate(self.radius_b, test.spread, test.sine));
         }
     }
 }
@@ -333,15 +340,17 @@ impl Edge {
 }
 
 /// The outcome of the Minkowski-face test of two edges, and how far it is from changing.
-struct EdgeTest {
+pub(super) struct EdgeTest {
     /// The facet, if the edges' arcs cross.
-    facet: Option<Facet>,
+    pub(super) facet: Option<Facet>,
     /// The least change of rotation of b relative to a (Frobenius norm of ΔR) at which the
     /// outcome can change: each product of the test keeps its sign while both its factors do,
     /// and a factor n_b·u_a (n_a·R u_b) changes by at most ‖ΔR‖ |u_a| (‖ΔR‖ |u_b|).
-    turn: f64,
+    pub(super) turn: f64,
     /// The sine of the angle between the edges.
-    sine: f64,
+    pub(super) sine: f64,
+    /// The distance between the two edges' points (0 unless a facet).
+    pub(super) spread: f64,
 }
 
 /// The Minkowski-face test of edge `a` of body a and edge `b` of body b, both in a's frame:
@@ -351,7 +360,7 @@ struct EdgeTest {
 /// with the edge directions u = n0 × n1: (b0·u_a)(b1·u_a) < 0, (a0·u_b)(a1·u_b) < 0,
 /// (b0·u_a)(a1·u_b) < 0. The axis u_a × u_b is turned to a's side of the arc (towards n0 + n1
 /// of a); the overlap is then axis · (p_a − p_b), the two edges being the supports along it.
-fn edge_test(a: &Edge, b: &Edge) -> EdgeTest {
+pub(super) fn edge_test(a: &Edge, b: &Edge) -> EdgeTest {
     let (b0, b1) = (b.n0.dot(a.direction), b.n1.dot(a.direction));
     let (a0, a1) = (a.n0.dot(b.direction), a.n1.dot(b.direction));
     let (length_a, length_b) = (a.direction.length(), b.direction.length());
@@ -364,14 +373,15 @@ fn edge_test(a: &Edge, b: &Edge) -> EdgeTest {
         // Not a facet while one failing condition keeps failing.
         let failing = |holds: bool, t: f64| if holds { 0.0 } else { t };
         let turn = failing(crossing_b, tb0.min(tb1)).max(failing(crossing_a, ta0.min(ta1))).max(failing(same_side, tb0.min(ta1)));
-        return EdgeTest { facet: None, turn, sine };
+        return EdgeTest { facet: None, turn, sine, spread: 0.0 };
     }
     let turn = tb0.min(tb1).min(ta0).min(ta1);
     let Some(axis) = cross.try_normalize() else {
-        return EdgeTest { facet: None, turn: 0.0, sine };
+        return EdgeTest { facet: None, turn: 0.0, sine, spread: 0.0 };
     };
     let axis = if axis.dot(a.n0 + a.n1) < 0.0 { -axis } else { axis };
-    EdgeTest { facet: Some(Facet { feature: Feature::Edges(a.index, b.index), axis, overlap: axis.dot(a.point - b.point), support: 0 }), turn, sine }
+    let facet = Facet { feature: Feature::Edges(a.index, b.index), axis, overlap: axis.dot(a.point - b.point), support: 0 };
+    EdgeTest { facet: Some(facet), turn, sine, spread: (a.point - b.point).length() }
 }
 
 /// [`edge_test`]'s facet.

@@ -3,31 +3,36 @@
 //! vectors kept in the pair, without the feature walk's reads of the two shapes (scattered
 //! over a bed of thousands of shapes, each a cache miss).
 //!
-//! The walk settles on a facet F whose overlap o_F is below that of every neighbour i (by the
-//! margin m = min_i o_i − o_F) at the relative pose (R₀, t₀) of b in a's frame. At a later
-//! pose (R, t), with ρ = ‖R − R₀‖ (Frobenius, which bounds the turn of any unit vector) and
-//! τ = |t − t₀|, each facet's overlap has changed by at most τ + K ρ (bounds below). So if
-//! 2 (τ + K ρ) < m, F is still below its neighbours, and a walk from F would stop at F at
-//! once: the kept facet is the walk's, and its overlap is computed by the walk's own formulas
-//! ([`PairFrame::face_a_at`], [`PairFrame::face_b_at`], [`super::feature_walk::edge_pair`]) from
-//! the kept vectors, bit for bit the walk's. The certificate also requires ρ below the turn at
-//! which an edge-pair test among F and its neighbours could change its outcome (a neighbour
-//! becoming a facet, or F ceasing to be one; [`Survey::turn`]), below the sine of the angle of
-//! every edge pair among them (so their axes turn continuously), and below the turn at which
-//! F's support vertex could be overtaken by one of its neighbours (for a face).
+//! The walk settles on a facet F whose overlap o_F is below that of every neighbour i (by
+//! o_i − o_F) at the relative pose (R₀, t₀) of b in a's frame. At a later pose (R, t), with
+//! ρ = ‖R − R₀‖ (Frobenius, which bounds the turn of any vector by ρ times its length) and
+//! τ = |t − t₀|, each facet's overlap has changed by at most τ + k ρ, k its rate (below). So if
+//! (k_i + k_F) ρ + 2τ < o_i − o_F for every neighbour, F is still below them, and a walk from
+//! F would stop at F at once: the kept facet is the walk's, and its overlap is computed by the
+//! walk's own formulas ([`PairFrame::face_a_at`], [`PairFrame::face_b_at`],
+//! [`super::feature_walk::edge_pair`]) from the kept vectors, bit for bit the walk's. Kept as
+//! one margin m = min_i (o_i − o_F) and one rate K = max_i k_i + k_F, the test is
+//! K ρ + 2τ < m. It also requires ρ below [`MAX_TURN`] and τ below [`MAX_SHIFT`] R_b (the
+//! rates use these caps), ρ below the turn at which an edge-pair test among F and its
+//! neighbours could change its outcome (a neighbour becoming a facet, or F ceasing to be one)
+//! and below the sine of the angle of each edge pair among them (so their axes turn
+//! continuously), and, for a face F, below the turn at which its support vertex could be
+//! overtaken by a neighbour vertex ([`super::shape::ContactShape::support_turn`]).
 //!
-//! The overlap o(m) = h_A(m) + h_B(−m) (h the support functions, a's frame) of each facet
-//! kind, with R_a, R_b the bodies' bounding radii and τ ≤ m/2:
-//! - a face of a (fixed axis): b's points move by at most τ + R_b ρ;
-//! - a face of b (axis −R n_g): h_A changes by at most R_a ρ, (R n_g)·t by ρ (|t₀| + τ) + τ;
-//! - an edge pair: its axis m = ±(u_a × R u_b)/|u_a × R u_b| turns by at most 2ρ/sin α (α the
-//!   angle of the edges) and o is Lipschitz in m with constant R_a + |t| + R_b, while b's
-//!   points move by τ + R_b ρ.
+//! The rates (R_a, R_b the bodies' bounding radii about their centroids):
+//! - a face of a, o = offset − min_y n·(R y + t): b's points move by at most R_b ρ + τ, so
+//!   k = R_b;
+//! - a face of b, o = offset + (R n_g)·(t − x) with x a's support vertex, while x stays the
+//!   support: k = |t₀ − x| + MAX_SHIFT R_b (the axis turns by ρ, t moves by τ); otherwise
+//!   x's distance is bounded by R_a + |t₀|;
+//! - an edge pair, o = m·(p − q) for any points p, q of the two edges' lines: its axis
+//!   m = ±(u_a × R u_b)/|u_a × R u_b| turns by at most 2ρ/sin α (α the angle of the edges, by
+//!   |x/|x| − y/|y|| ≤ 2|x − y|/|y|), and q moves by at most R_b ρ + τ, so with p, q the
+//!   edges' points k = R_b + 2 (|p − q₀| + 2 MAX_SHIFT R_b)/sin α.
 //!
-//! So K = max(S, R_b + 2 S / sin α_min) with S = R_a + R_b + |t₀| + m/2 bounds all three.
 //! This certificate is this project's own (kept-face margins as in `shape::AlignedFace`,
 //! applied to the separating-axis facets of Gregorius's walk).
-use super::feature_walk::{edge_pair, Edge, Facet, Feature, PairFrame, Survey};
+use super::feature_walk::{edge_pair, edge_test, Edge, Facet, Feature, PairFrame, Survey};
 use crate::math::{Mat3, Vec3};
 
 /// What the facet's overlap is computed from, in each body's frame.
@@ -54,16 +59,40 @@ pub struct KeptFacet {
     translation: Vec3,
     /// m: least neighbour overlap minus the facet's (m; ≤ 0: nothing certified).
     margin: f64,
-    /// K: bound on any of the facets' overlap change per unit ‖ΔR‖ (m).
+    /// K: the largest neighbour rate plus the facet's (m).
     rate: f64,
     /// Largest ‖ΔR‖ certified.
     turn: f64,
+    /// Largest |Δt| certified (m).
+    shift: f64,
+}
+
+/// Largest turn ‖ΔR‖ for which a kept facet is certified (the rates assume it).
+pub const MAX_TURN: f64 = 0.01;
+
+/// Largest shift |Δt|, in b's bounding radii, for which a kept facet is certified.
+pub const MAX_SHIFT: f64 = 0.01;
+
+/// Rate of a face of a (module doc).
+pub fn face_a_rate(radius_b: f64) -> f64 {
+    radius_b
+}
+
+/// Rate of a face of b whose support vertex of a lies at `reach` from b's centroid (module doc).
+pub fn face_b_rate(reach: f64, radius_b: f64) -> f64 {
+    reach + MAX_SHIFT * radius_b
+}
+
+/// Rate of an edge pair whose edges' points lie `spread` apart at an angle of sine `sine`
+/// (module doc).
+pub fn edge_rate(radius_b: f64, spread: f64, sine: f64) -> f64 {
+    radius_b + 2.0 * (spread + 2.0 * MAX_SHIFT * radius_b) / sine
 }
 
 impl Default for KeptFacet {
     /// Nothing kept: never reused.
     fn default() -> Self {
-        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margin: -1.0, rate: 0.0, turn: 0.0 }
+        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margin: -1.0, rate: 0.0, turn: 0.0, shift: 0.0 }
     }
 }
 
@@ -75,30 +104,37 @@ impl KeptFacet {
     pub fn new(frame: &PairFrame, facet: &Facet, survey: &Survey) -> KeptFacet {
         let (a, b) = frame.shapes();
         let (rotation, translation) = frame.pose();
-        let (kept, support_turn) = match facet.feature {
-            Feature::Unknown => (Kept::Nothing, 0.0),
+        let radius_b = b.bounding_radius;
+        // The facet's own rate and largest turn.
+        let (kept, rate, turn) = match facet.feature {
+            Feature::Unknown => (Kept::Nothing, 0.0, 0.0),
             Feature::FaceA(f) => {
                 let v = facet.support as usize;
-                let direction = rotation.transpose() * -facet.axis;
-                (Kept::FaceA { face: f, normal: a.face_normals[f as usize], offset: a.face_offsets[f as usize], support: facet.support, point: b.vertices[v] }, b.support_turn(v, direction))
+                let kept = Kept::FaceA { face: f, normal: a.face_normals[f as usize], offset: a.face_offsets[f as usize], support: facet.support, point: b.vertices[v] };
+                (kept, face_a_rate(radius_b), b.support_turn(v, rotation.transpose() * -facet.axis))
             }
             Feature::FaceB(g) => {
-                let v = facet.support as usize;
-                let kept = Kept::FaceB { face: g, normal: b.face_normals[g as usize], offset: b.face_offsets[g as usize], support: facet.support, point: a.vertices[v] };
-                (kept, a.support_turn(v, facet.axis))
+                let (v, point) = (facet.support as usize, a.vertices[facet.support as usize]);
+                let kept = Kept::FaceB { face: g, normal: b.face_normals[g as usize], offset: b.face_offsets[g as usize], support: facet.support, point };
+                (kept, face_b_rate((point - translation).length(), radius_b), a.support_turn(v, facet.axis))
             }
             Feature::Edges(ea, eb) => {
                 let end = |shape: &super::shape::ContactShape, e: u32| shape.vertices[shape.edges[e as usize].ends[1] as usize];
-                let kept = Kept::Edges { a: Edge::of(&a.edges[ea as usize], ea), b: Edge::of(&b.edges[eb as usize], eb), end_a: end(a, ea), end_b: end(b, eb) };
-                (kept, f64::INFINITY)
+                let (edge_a, edge_b) = (Edge::of(&a.edges[ea as usize], ea), Edge::of(&b.edges[eb as usize], eb));
+                let test = edge_test(&edge_a, &frame.placed(edge_b));
+                let kept = Kept::Edges { a: edge_a, b: edge_b, end_a: end(a, ea), end_b: end(b, eb) };
+                (kept, edge_rate(radius_b, test.spread, test.sine), test.turn.min(test.sine))
             }
         };
-        // Finite (a facet without neighbours is certified while the rate allows).
-        let margin = (survey.neighbour_overlap - facet.overlap).min(f64::MAX);
-        let s = a.bounding_radius + b.bounding_radius + translation.length() + 0.5 * margin.max(0.0);
-        let rate = s.max(b.bounding_radius + 2.0 * s / survey.edge_sine);
-        let turn = survey.turn.min(survey.edge_sine).min(support_turn);
-        KeptFacet { kept, rotation, translation, margin, rate, turn }
+        KeptFacet {
+            kept,
+            rotation,
+            translation,
+            margin: (survey.neighbour_overlap - facet.overlap).min(f64::MAX),
+            rate: survey.rate + rate,
+            turn: survey.turn.min(turn).min(MAX_TURN),
+            shift: MAX_SHIFT * radius_b,
+        }
     }
 
     /// The facet at the pose of `frame` if the certificate holds (the walk's facet, overlap and
@@ -110,7 +146,7 @@ impl KeptFacet {
         let (rotation, translation) = frame.pose();
         let turned = frobenius(rotation - self.rotation);
         let shift = (translation - self.translation).length();
-        if !(turned < self.turn && 2.0 * (shift + self.rate * turned) + ROUNDING < self.margin) {
+        if !(turned < self.turn && shift < self.shift && self.rate * turned + 2.0 * shift + ROUNDING < self.margin) {
             return None;
         }
         match self.kept {
@@ -186,6 +222,55 @@ mod tests {
             (feature, support, axis) = (walked.feature, walked.support, walked.axis);
         }
         (reused, changes)
+    }
+
+    #[test]
+    fn each_rate_bounds_the_overlap_change_of_its_facets() {
+        // Every face of a, every face of b and every edge pair that is a facet, at a random
+        // pose and at that pose turned by ρ < MAX_TURN and shifted by τ < MAX_SHIFT R_b: each
+        // overlap changes by at most τ + k ρ, and (so that the bounds are not vacuous) by more
+        // than a fifth of it for some facet of each kind.
+        let mut worst = [0.0f64; 3];
+        let mut counts = [0usize; 3];
+        for k in 0..12u64 {
+            let (a, b) = (rock(70 + k), rock(90 + k));
+            let x = k as f64;
+            let q0 = Rot3::from_rotation_z(0.9 * x) * Rot3::from_rotation_x(0.4 * x + 0.2);
+            let t0 = Rot3::from_rotation_y(1.3 * x) * Rot3::from_rotation_z(0.6 * x) * Vec3::new(0.16, 0.0, 0.0);
+            let spin = Rot3::from_axis_angle(Vec3::new(x.sin(), x.cos(), 0.5).normalize(), 2.0 * (0.9 * MAX_TURN / (2.0 * 2f64.sqrt())).asin() * (0.3 + 0.7 * ((3.0 * x).sin()).abs()));
+            let (r0, r1) = (Mat3::from_quat(q0), Mat3::from_quat(spin * q0));
+            let t1 = t0 + Vec3::new((2.0 * x).cos(), (5.0 * x).sin(), 0.3).normalize() * (0.9 * MAX_SHIFT * b.bounding_radius * ((7.0 * x).cos()).abs());
+            let (before, after) = (PairFrame::new(&a, &b, r0, t0), PairFrame::new(&a, &b, r1, t1));
+            let (rho, tau) = (frobenius(r1 - r0), (t1 - t0).length());
+            let mut check = |kind: usize, feature: Feature, rate: &dyn Fn(&Facet) -> f64| {
+                let (Some(f0), Some(f1)) = (before.evaluate(feature, None), after.evaluate(feature, None)) else { return };
+                let ratio = (f1.overlap - f0.overlap).abs() / (tau + rate(&f0) * rho);
+                assert!(ratio <= 1.0, "{feature:?} of pair {k}: changed by {} > bound {}", (f1.overlap - f0.overlap).abs(), tau + rate(&f0) * rho);
+                worst[kind] = worst[kind].max(ratio);
+                counts[kind] += 1;
+            };
+            let rb = b.bounding_radius;
+            for f in 0..a.face_normals.len() as u32 {
+                check(0, Feature::FaceA(f), &|_| face_a_rate(rb));
+            }
+            for g in 0..b.face_normals.len() as u32 {
+                check(1, Feature::FaceB(g), &|f: &Facet| {
+                    let v = f.support as usize;
+                    let reach = if a.support_turn(v, f.axis) >= MAX_TURN { (a.vertices[v] - t0).length() } else { a.bounding_radius + t0.length() };
+                    face_b_rate(reach, rb)
+                });
+            }
+            for ea in 0..a.edges.len() as u32 {
+                for eb in 0..b.edges.len() as u32 {
+                    let test = edge_test(&Edge::of(&a.edges[ea as usize], ea), &before.placed(Edge::of(&b.edges[eb as usize], eb)));
+                    if test.facet.is_some() && test.turn > rho && test.sine > rho {
+                        check(2, Feature::Edges(ea, eb), &|_| edge_rate(rb, test.spread, test.sine));
+                    }
+                }
+            }
+        }
+        assert!(counts.iter().all(|&c| c > 100), "facets checked: {counts:?}");
+        assert!(worst.iter().all(|&w| w > 0.2), "largest change over bound per kind: {worst:?}");
     }
 
     #[test]

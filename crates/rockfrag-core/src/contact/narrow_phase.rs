@@ -3,7 +3,7 @@
 use super::feature_walk::Feature;
 use super::kept_faces::KeptFaces;
 use super::kept_facet::KeptFacet;
-use super::shape::{AlignedFace, ContactShape};
+use super::shape::{AlignedFace, ContactShape, KeptSupport};
 use crate::math::{Rot3, Vec3};
 
 /// Geometry of one contact in the world frame.
@@ -63,6 +63,8 @@ pub struct PairCache {
     pub kept: KeptFacet,
     /// The faces of the contact point, kept with their points.
     pub faces: KeptFaces,
+    /// The support vertices of a and b along the cached axis, kept while the pair is apart.
+    pub supports: [KeptSupport; 2],
 }
 
 /// Contact detection between convex bodies and against planes.

@@ -32,7 +32,7 @@ use super::kept_facet::KeptFacet;
 use super::plane_contact::SMOOTH_MAX_EXPONENT;
 use super::narrow_phase::{ContactGeometry, PairCache, Placed};
 use crate::math::{Mat3, Pose3, Vec3};
-use super::shape::{AlignedFace, ContactShape};
+use super::shape::{AlignedFace, ContactShape, KeptSupport};
 use parry3d_f64::query::epa::EPA;
 use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
 use std::cell::RefCell;
@@ -65,6 +65,14 @@ fn gap_along(a: Placed, b: Placed, n: Vec3) -> f64 {
     min_b - max_a
 }
 
+/// [`gap_along`], the same value, with the two support vertices kept in `kept` (a's, b's): a
+/// pair a hair apart is tested every step, and its supports barely turn.
+fn gap_along_kept(a: Placed, b: Placed, n: Vec3, kept: &mut [KeptSupport; 2]) -> f64 {
+    let max_a = a.position.dot(n) + a.shape.support_kept(a.orientation.inverse() * n, &mut kept[0]);
+    let min_b = b.position.dot(n) - b.shape.support_kept(b.orientation.inverse() * -n, &mut kept[1]);
+    min_b - max_a
+}
+
 /// Largest difference between EPA's depth and the walk's for the walk's facet to be taken as
 /// the contact's (m): parry's EPA stops within about 1e-10 of the depth of rocks of 0.2 m.
 const EPA_AGREEMENT: f64 = 1e-9;
@@ -87,7 +95,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
         }
     }
     if cache.axis != Vec3::ZERO && !cache.touching {
-        let gap = gap_along(a, b, cache.axis);
+        let gap = gap_along_kept(a, b, cache.axis, &mut cache.supports);
         if gap > 0.0 {
             cache.clearance = gap;
             return None;

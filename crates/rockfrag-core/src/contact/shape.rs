@@ -83,6 +83,24 @@ impl Default for AlignedFace {
     }
 }
 
+/// A shape's support vertex along a direction, kept from step to step with what certifies it
+/// ([`ContactShape::support_turn`]): while the direction (body frame) has turned less than
+/// `turn` since, the vertex is still the support, and its point is kept so that the support
+/// value is computed without reading the shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KeptSupport {
+    point: Vec3,
+    direction: Vec3,
+    turn: f64,
+}
+
+impl Default for KeptSupport {
+    /// Nothing kept: the next query scans.
+    fn default() -> Self {
+        KeptSupport { point: Vec3::ZERO, direction: Vec3::ZERO, turn: -1.0 }
+    }
+}
+
 /// Contact data of one shape, body frame.
 #[derive(Clone, Debug)]
 pub struct ContactShape {
@@ -214,6 +232,19 @@ impl ContactShape {
     }
 }
 
+impl ContactShape {
+    /// [`Self::support`] of `d`, the same value, computed from `kept` while that certifies it
+    /// (see [`KeptSupport`]), scanned and kept otherwise.
+    pub fn support_kept(&self, d: Vec3, kept: &mut KeptSupport) -> f64 {
+        if (d - kept.direction).length() < kept.turn {
+            return kept.point.dot(d);
+        }
+        let (v, h) = self.support_vertex(d);
+        *kept = KeptSupport { point: self.vertices[v], direction: d, turn: self.support_turn(v, d) };
+        h
+    }
+}
+
 impl SupportMap for ContactShape {
     fn local_support_point(&self, dir: Vec3) -> Vec3 {
         self.vertices[self.support_vertex(dir).0]
@@ -231,15 +262,20 @@ pub fn cuboid(a: f64, b: f64, c: f64) -> ConvexPolyhedron {
 mod tests {
     use super::*;
 
+    /// Uniform numbers in [−0.5, 0.5) from a linear congruential generator.
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        }
+    }
+
     #[test]
     fn support_and_aligned_face_are_the_first_of_largest_projection() {
         let prism = [(0.0, 0.0), (1.0, 0.0), (0.3, 0.8)].iter().flat_map(|&(x, y)| [Vec3::new(x, y, 0.0), Vec3::new(x, y, 2.0)]).collect::<Vec<_>>();
         let shapes = [cuboid(1.0, 2.0, 3.0), ConvexPolyhedron::from_points(&prism).unwrap()];
-        let mut state = 7u64;
-        let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = uniform(7);
         let mut reuses = 0;
         for k in 0..1000 {
             // The prism's 6 vertices leave padding lanes; axis directions make vertices tie.
@@ -263,13 +299,25 @@ mod tests {
     }
 
     #[test]
+    fn a_kept_support_gives_the_scans_value() {
+        // A direction drifting by small random turns: the kept support's value is the scan's,
+        // bit for bit, whether it was kept or scanned anew.
+        let shape = ContactShape::new(&crate::geometry::random_rock(0.2, 5, &crate::geometry::RockParams::default()).unwrap()).unwrap();
+        let mut next = uniform(11);
+        let (mut d, mut kept, mut reused) = (Vec3::new(0.3, -0.2, 0.9).normalize(), KeptSupport::default(), 0);
+        for _ in 0..20000 {
+            d = (d + Vec3::new(next(), next(), next()) * 2e-2).normalize();
+            let before = kept;
+            assert_eq!(shape.support_kept(d, &mut kept).to_bits(), shape.support(d).to_bits());
+            reused += usize::from(kept == before);
+        }
+        assert!(reused > 10000 && reused < 20000, "{reused} of 20000 queries reused the kept support: both ways must be tested");
+    }
+
+    #[test]
     fn the_support_vertex_stays_for_turns_below_its_bound() {
         let shape = ContactShape::new(&crate::geometry::random_rock(0.2, 9, &crate::geometry::RockParams::default()).unwrap()).unwrap();
-        let mut state = 3u64;
-        let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = uniform(3);
         for _ in 0..2000 {
             let d = Vec3::new(next(), next(), next()).normalize();
             let (v, _) = shape.support_vertex(d);
