@@ -275,6 +275,11 @@ fn other_face(edge: &EdgeRecord, f: u32) -> u32 {
 pub struct Survey {
     /// Least overlap among the neighbours that are facets (m; ∞ if none).
     pub neighbour_overlap: f64,
+    /// The neighbour of least overlap (the first of equal ones), with its support, and the
+    /// overlap of the next (m; ∞ if none).
+    pub rival: (Feature, u32),
+    /// The second least overlap among the neighbours (m; ∞ if none).
+    pub second_overlap: f64,
     /// Largest rate among the neighbours that are facets (m; see `kept_facet`).
     pub rate: f64,
     /// Least change of rotation (Frobenius norm of ΔR) at which one of the neighbours'
@@ -285,7 +290,7 @@ pub struct Survey {
 
 impl Survey {
     /// Nothing seen.
-    const EMPTY: Survey = Survey { neighbour_overlap: f64::INFINITY, rate: 0.0, turn: f64::INFINITY };
+    const EMPTY: Survey = Survey { neighbour_overlap: f64::INFINITY, rival: (Feature::Unknown, 0), second_overlap: f64::INFINITY, rate: 0.0, turn: f64::INFINITY };
 }
 
 /// One round of the walk: the best facet so far and the survey of the neighbours.
@@ -299,7 +304,12 @@ struct Round {
 impl Round {
     /// A neighbour that is a facet, with its rate.
     fn face(&mut self, candidate: Facet, rate: f64) {
-        self.survey.neighbour_overlap = self.survey.neighbour_overlap.min(candidate.overlap);
+        let survey = &mut self.survey;
+        if candidate.overlap < survey.neighbour_overlap {
+            (survey.second_overlap, survey.neighbour_overlap, survey.rival) = (survey.neighbour_overlap, candidate.overlap, (candidate.feature, candidate.support));
+        } else {
+            survey.second_overlap = survey.second_overlap.min(candidate.overlap);
+        }
         self.survey.rate = self.survey.rate.max(rate);
         if candidate.overlap < self.best.overlap {
             self.best = candidate;

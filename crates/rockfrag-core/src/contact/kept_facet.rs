@@ -59,6 +59,11 @@ pub struct KeptFacet {
     translation: Vec3,
     /// m: least neighbour overlap minus the facet's (m; ≤ 0: nothing certified).
     margin: f64,
+    /// The neighbour of least overlap and its support vertex, and the second least neighbour
+    /// overlap minus the facet's (m): while that margin certifies the other neighbours, only
+    /// the rival is evaluated (from the shapes) against the kept facet.
+    rival: (Feature, u32),
+    rival_margin: f64,
     /// K: the largest neighbour rate plus the facet's (m).
     rate: f64,
     /// Largest ‖ΔR‖ certified.
@@ -92,8 +97,17 @@ pub fn edge_rate(radius_b: f64, spread: f64, sine: f64) -> f64 {
 impl Default for KeptFacet {
     /// Nothing kept: never reused.
     fn default() -> Self {
-        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margin: -1.0, rate: 0.0, turn: 0.0, shift: 0.0 }
+        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margin: -1.0, rival: (Feature::Unknown, 0), rival_margin: -1.0, rate: 0.0, turn: 0.0, shift: 0.0 }
     }
+}
+
+/// How a kept facet is certified.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Certified {
+    /// By the margin to every neighbour.
+    Alone,
+    /// By the margin to every neighbour but the rival, which is evaluated.
+    BesideRival,
 }
 
 /// Slack for rounding in the margin test (m).
@@ -131,6 +145,8 @@ impl KeptFacet {
             rotation,
             translation,
             margin: (survey.neighbour_overlap - facet.overlap).min(f64::MAX),
+            rival: survey.rival,
+            rival_margin: (survey.second_overlap - facet.overlap).min(f64::MAX),
             rate: survey.rate + rate,
             turn: survey.turn.min(turn).min(MAX_TURN),
             shift: MAX_SHIFT * radius_b,
@@ -138,17 +154,41 @@ impl KeptFacet {
     }
 
     /// The facet at the pose of `frame` if the certificate holds (the walk's facet, overlap and
-    /// support, computed by the walk's formulas), `None` otherwise.
+    /// support, computed by the walk's formulas), `None` otherwise. When the margin to the
+    /// neighbour of least overlap (the rival) no longer certifies, but the margin to the
+    /// others still does, the rival is evaluated from the shapes: the facet is the walk's if
+    /// the rival's overlap is not less (the walk moves only to a neighbour of less overlap).
     pub fn facet(&self, frame: &PairFrame) -> Option<Facet> {
-        if self.margin <= 0.0 {
-            return None;
+        match self.certified(frame)? {
+            Certified::Alone => self.kept_facet(frame),
+            Certified::BesideRival => {
+                let facet = self.kept_facet(frame)?;
+                let rival = frame.evaluate(self.rival.0, Some(self.rival.1))?;
+                (rival.overlap >= facet.overlap).then_some(facet)
+            }
         }
+    }
+
+    /// Which margin certifies the kept facet at the pose of `frame`, if one does.
+    fn certified(&self, frame: &PairFrame) -> Option<Certified> {
         let (rotation, translation) = frame.pose();
         let turned = frobenius(rotation - self.rotation);
         let shift = (translation - self.translation).length();
-        if !(turned < self.turn && shift < self.shift && self.rate * turned + 2.0 * shift + ROUNDING < self.margin) {
+        if !(turned < self.turn && shift < self.shift) {
             return None;
         }
+        let change = self.rate * turned + 2.0 * shift + ROUNDING;
+        if change < self.margin {
+            Some(Certified::Alone)
+        } else if change < self.rival_margin {
+            Some(Certified::BesideRival)
+        } else {
+            None
+        }
+    }
+
+    /// The kept facet computed at the pose of `frame`.
+    fn kept_facet(&self, frame: &PairFrame) -> Option<Facet> {
         match self.kept {
             Kept::Nothing => None,
             Kept::FaceA { face, normal, offset, support, point } => Some(frame.face_a_at(face, normal, offset, support, point)),
@@ -186,8 +226,9 @@ mod tests {
 
     /// b slides and rolls slowly over a (`shift` m and `turn` rad per step, the overlap
     /// oscillating around 0.2 mm); at every step the kept facet, when certified, must be bit
-    /// for bit the walk's, and otherwise it is kept anew. Returns (steps reused, feature changes).
-    fn track(seed: u64, shift: f64, turn: f64, steps: usize) -> (usize, usize) {
+    /// for bit the walk's, and otherwise it is kept anew. Returns (steps reused, steps of those
+    /// certified beside the rival, feature changes).
+    fn track(seed: u64, shift: f64, turn: f64, steps: usize) -> (usize, usize, usize) {
         let (a, b) = (rock(seed), rock(seed + 1));
         let dir = Vec3::new(0.2, 0.4, 0.9).normalize();
         let side = Vec3::new(-dir.y, dir.x, 0.0).normalize();
@@ -204,7 +245,7 @@ mod tests {
         let (r, t) = pose(0);
         let (first, _) = PairFrame::new(&a, &b, r, t).walk(Feature::Unknown, None, dir).unwrap();
         let (mut feature, mut support, mut axis) = (first.feature, first.support, first.axis);
-        let (mut kept, mut reused, mut changes) = (KeptFacet::default(), 0, 0);
+        let (mut kept, mut reused, mut beside, mut changes) = (KeptFacet::default(), 0, 0, 0);
         for step in 1..=steps {
             let (r, t) = pose(step);
             let frame = PairFrame::new(&a, &b, r, t);
@@ -215,13 +256,14 @@ mod tests {
                     assert_eq!((k.overlap.to_bits(), k.axis.to_array().map(f64::to_bits)), (walked.overlap.to_bits(), walked.axis.to_array().map(f64::to_bits)), "step {step}");
                     assert_eq!(kept.witness_mid(&frame, &k), frame.witness_mid(&walked), "step {step}");
                     reused += 1;
+                    beside += usize::from(kept.certified(&frame) == Some(Certified::BesideRival));
                 }
                 None => kept = KeptFacet::new(&frame, &walked, &survey),
             }
             changes += usize::from(walked.feature != feature);
             (feature, support, axis) = (walked.feature, walked.support, walked.axis);
         }
-        (reused, changes)
+        (reused, beside, changes)
     }
 
     #[test]
@@ -275,15 +317,16 @@ mod tests {
 
     #[test]
     fn a_kept_facet_is_the_walks_own_while_certified() {
-        let mut total = (0, 0);
+        let mut total = (0, 0, 0);
         for seed in [31, 41, 51, 61] {
             // Slow (a resting contact) and faster motion (a rolling one).
             for (shift, turn) in [(2e-7, 2e-6), (3e-6, 3e-5), (1e-6, 3e-4)] {
-                let (reused, changes) = track(seed, shift, turn, 4000);
-                total = (total.0 + reused, total.1 + changes);
+                let (reused, beside, changes) = track(seed, shift, turn, 4000);
+                total = (total.0 + reused, total.1 + beside, total.2 + changes);
             }
         }
-        let (reused, changes) = total;
+        let (reused, beside, changes) = total;
+        assert!(beside > 500, "only {beside} steps were certified beside the rival");
         assert!(changes >= 20, "only {changes} feature changes: the motion does not test the certificate");
         assert!(reused > 12000, "only {reused} of 48000 steps reused the kept facet");
     }
