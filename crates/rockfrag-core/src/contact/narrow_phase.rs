@@ -3,6 +3,7 @@
 use super::feature_walk::Feature;
 use super::kept_faces::KeptFaces;
 use super::kept_facet::KeptFacet;
+use super::plane_contact::NearVertices;
 use super::shape::{AlignedFace, ContactShape, KeptSupport};
 use crate::math::{Rot3, Vec3};
 
@@ -65,6 +66,8 @@ pub struct PairCache {
     pub faces: KeptFaces,
     /// The support vertices of a and b along the cached axis, kept while the pair is apart.
     pub supports: [KeptSupport; 2],
+    /// A body's vertices near the wall, for a pair with a wall.
+    pub near: NearVertices,
 }
 
 /// Contact detection between convex bodies and against planes.
@@ -74,7 +77,7 @@ pub trait NarrowPhase: Send + Sync {
     fn polyhedra(&self, a: Placed, b: Placed, cache: &mut PairCache) -> Option<ContactGeometry>;
     /// Contact of a convex body with the half-space behind the plane through `point` with
     /// unit outward `normal`; the returned normal points from the body into the wall.
-    fn plane(&self, body: Placed, point: Vec3, normal: Vec3) -> Option<ContactGeometry>;
+    fn plane(&self, body: Placed, point: Vec3, normal: Vec3, cache: &mut PairCache) -> Option<ContactGeometry>;
 }
 
 /// The default narrow phase: depth-weighted vertex centroid against planes
@@ -88,7 +91,7 @@ impl NarrowPhase for ClipNarrowPhase {
         super::polyhedron_contact::polyhedron_contact(a, b, cache)
     }
 
-    fn plane(&self, body: Placed, point: Vec3, normal: Vec3) -> Option<ContactGeometry> {
-        super::plane_contact::plane_contact(body, point, normal)
+    fn plane(&self, body: Placed, point: Vec3, normal: Vec3, cache: &mut PairCache) -> Option<ContactGeometry> {
+        super::plane_contact::plane_contact(body, point, normal, &mut cache.near)
     }
 }

@@ -172,7 +172,7 @@ impl World {
         each_mut(&mut self.wall_pairs, |_, p| {
             if active(b, p) {
                 let w = walls[p.ib];
-                p.geometry = narrow.plane(placed(b, p.ia), w.point, w.normal);
+                p.geometry = narrow.plane(placed(b, p.ia), w.point, w.normal, &mut p.cache);
             }
         });
         let t1 = Instant::now();
