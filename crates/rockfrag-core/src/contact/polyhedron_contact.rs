@@ -1,15 +1,20 @@
 //! Convex polyhedron against convex polyhedron.
 //!
-//! 1. Cached separating axis (warm start): if the axis kept from the previous step still
+//! 1. A pair that has a facet from the previous step (touching, or apart since it was): the
+//!    kept facet ([`super::kept_facet`]) while its certificate holds, else the feature walk
+//!    ([`super::feature_walk`]) from that facet, gives the penetration depth δ and its
+//!    direction n (a -> b), exactly and without GJK/EPA. For a pair that was apart, a facet
+//!    of negative overlap proves it still apart (by −overlap along its axis); one that does
+//!    not is only a local minimum, and the pair goes on to 3.
+//! 2. Cached separating axis (warm start): if the axis kept from the previous step still
 //!    separates the two support intervals, the pair is apart and nothing else is computed.
-//! 2. A contact that persists from the previous step: the feature walk
-//!    ([`super::feature_walk`]) from the facet of the previous step gives the penetration
-//!    depth δ and its direction n (a -> b), exactly and without GJK/EPA.
 //! 3. Otherwise GJK, and EPA when they overlap (parry3d-f64), warm-started from the cached
 //!    axis: the overlap δ is the penetration depth (continuous as bodies move and rotate) and
 //!    n its direction (a -> b). A new contact starts its feature walk from the EPA normal; if
 //!    the walk's facet agrees with EPA's depth (to EPA's tolerance) it is used and kept,
-//!    otherwise EPA's result, and the next step runs GJK/EPA again.
+//!    otherwise EPA's result, and the next step runs GJK/EPA again. Bodies GJK finds apart
+//!    keep the facet a walk from GJK's direction settles on, if it separates them (then 1
+//!    tests them next), else the axis.
 //! 4. Contact point, the centre of the overlap region: the face of either body best aligned
 //!    with n is the reference face, the other body's face most opposed to it the incident face;
 //!    the incident face is clipped by the reference face's side planes, and the point is the
@@ -85,16 +90,19 @@ fn pair_frame<'s>(a: &Placed<'s>, b: &Placed<'s>) -> PairFrame<'s> {
 
 /// Contact between a and b (see the module doc).
 pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option<ContactGeometry> {
-    if cache.touching && cache.feature != Feature::Unknown {
+    if cache.feature != Feature::Unknown {
         let frame = pair_frame(&a, &b);
-        if let Some(facet) = cache.kept.facet(&frame) {
-            return facet_contact(a, b, &frame, facet, cache.kept, cache);
-        }
-        if let Some((facet, survey)) = frame.walk(cache.feature, Some(cache.support), a.orientation.inverse() * cache.axis) {
-            return facet_contact(a, b, &frame, facet, KeptFacet::new(&frame, &facet, &survey), cache);
+        let found = match cache.kept.facet(&frame) {
+            Some(facet) => Some((facet, cache.kept)),
+            None => frame.walk(cache.feature, Some(cache.support), a.orientation.inverse() * cache.axis).map(|(facet, survey)| (facet, KeptFacet::new(&frame, &facet, &survey))),
+        };
+        // A facet that separates proves the pair apart; one that does not, for a pair that was
+        // apart, is only a local minimum: the new contact is found as below.
+        if let Some((facet, kept)) = found.filter(|(facet, _)| cache.touching || facet.overlap < 0.0) {
+            return facet_contact(a, b, &frame, facet, kept, cache);
         }
     }
-    if cache.axis != Vec3::ZERO && !cache.touching {
+    if cache.axis != Vec3::ZERO && !cache.touching && cache.feature == Feature::Unknown {
         let gap = gap_along_kept(a, b, cache.axis, &mut cache.supports);
         if gap > 0.0 {
             cache.clearance = gap;
@@ -130,6 +138,12 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
             }
         }
         GJKResult::NoIntersection(dir) => {
+            // The facet of least overlap found from GJK's direction, if it separates, is kept:
+            // then the pair is tested by its kept facet while it stays near.
+            let frame = pair_frame(&a, &b);
+            if let Some((facet, survey)) = frame.walk(Feature::Unknown, None, dir).filter(|(facet, _)| facet.overlap < 0.0) {
+                return facet_contact(a, b, &frame, facet, KeptFacet::new(&frame, &facet, &survey), cache);
+            }
             let axis = a.orientation * dir;
             let (gap, flipped) = (gap_along(a, b, axis), gap_along(a, b, -axis));
             (cache.axis, cache.clearance) = if gap >= flipped { (axis, gap.max(0.0)) } else { (-axis, flipped.max(0.0)) };
@@ -140,12 +154,14 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
 }
 
 /// The contact given by a facet of the feature walk (in `frame`, kept as `kept`), and the cache
-/// for the next step: apart (clearance −overlap) or touching at this facet.
+/// for the next step: apart (clearance −overlap; the facet kept to test the pair next) or
+/// touching at this facet.
 fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: KeptFacet, cache: &mut PairCache) -> Option<ContactGeometry> {
     let normal = a.orientation * facet.axis;
     cache.axis = normal;
     if facet.overlap <= 0.0 {
-        (cache.touching, cache.feature, cache.clearance) = (false, Feature::Unknown, -facet.overlap);
+        // Apart by −overlap along the facet's axis, which is kept for the next test.
+        (cache.touching, cache.feature, cache.support, cache.clearance, cache.kept) = (false, facet.feature, facet.support, -facet.overlap, kept);
         return None;
     }
     (cache.touching, cache.feature, cache.support, cache.clearance, cache.kept) = (true, facet.feature, facet.support, 0.0, kept);
@@ -371,6 +387,42 @@ mod tests {
         assert!(steps > 3500 && changes >= 20, "touching in only {steps} steps, {changes} facet changes");
         assert!(facets_kept > 500 && facets_kept < steps, "the facet was kept in {facets_kept} of {steps} steps: both ways must be tested");
         assert!(faces_kept > 3000 && faces_kept < steps, "the faces were kept in {faces_kept} of {steps} steps: both ways must be tested");
+    }
+
+    #[test]
+    fn a_pair_apart_is_tested_by_its_kept_facet_and_found_as_a_new_evaluation_finds_it() {
+        // b bounces on a, in and out of contact by up to 0.1 mm, turning slowly: the pair's
+        // cache gives the contact or its absence as a fresh evaluation does at every step,
+        // and while apart it is tested by its facet in most steps.
+        let (ra, rb) = (rock(27), rock(28));
+        let a = placed(&ra, Vec3::ZERO, Rot3::IDENTITY);
+        let dir = Vec3::new(0.1, -0.3, 0.9).normalize();
+        let (mut s, mut far) = (0.0, 0.5);
+        for _ in 0..50 {
+            let mid = 0.5 * (s + far);
+            match polyhedron_contact(a, placed(&rb, dir * mid, Rot3::IDENTITY), &mut PairCache::default()) {
+                Some(_) => s = mid,
+                None => far = mid,
+            }
+        }
+        let (mut cache, mut apart, mut by_facet, mut touching) = (PairCache::default(), 0, 0, 0);
+        for step in 0..3000 {
+            let x = step as f64;
+            let b = placed(&rb, dir * (s + 1e-4 * (0.01 * x).sin()), Rot3::from_rotation_z(1e-5 * x));
+            let kept = polyhedron_contact(a, b, &mut cache);
+            let fresh = polyhedron_contact(a, b, &mut PairCache::default());
+            match (kept, fresh) {
+                (Some(k), Some(f)) => assert!((k.overlap - f.overlap).abs() < EPA_AGREEMENT && (k.normal - f.normal).length() < 1e-6, "step {step}: {k:?} {f:?}"),
+                (None, None) => {
+                    apart += 1;
+                    by_facet += usize::from(cache.feature != Feature::Unknown);
+                }
+                (k, f) => panic!("step {step}: kept {k:?}, fresh {f:?}"),
+            }
+            touching += usize::from(kept.is_some());
+        }
+        assert!(touching > 500 && apart > 1000, "{touching} steps touching, {apart} apart: both must be tested");
+        assert!(by_facet > apart / 2, "only {by_facet} of {apart} steps apart were tested by the kept facet");
     }
 
     #[test]
