@@ -14,8 +14,11 @@ pub enum Contactee {
     Wall(usize),
 }
 
-/// State of one candidate pair (body a, contactee b).
+/// State of one candidate pair (body a, contactee b). Laid out in declaration order with the
+/// narrow phase's cache (most of the bytes) last, so that what the laws and the accumulation
+/// read of a pair lies in a few adjacent cache lines.
 #[derive(Clone, Debug, PartialEq)]
+#[repr(C)]
 pub struct PairState {
     /// Id of body a (the lower id for body pairs).
     pub a: u64,
@@ -25,8 +28,6 @@ pub struct PairState {
     pub ia: usize,
     /// Index of b (body index or wall index).
     pub ib: usize,
-    /// Narrow-phase cache (separating axis).
-    pub cache: PairCache,
     /// Current contact geometry; `None` when apart.
     pub geometry: Option<ContactGeometry>,
     /// Walton–Braun history.
@@ -62,6 +63,8 @@ pub struct PairState {
     pub torque_a: Vec3,
     /// Torque on b about its centroid (N m).
     pub torque_b: Vec3,
+    /// Narrow-phase cache (kept facet, faces and supports, separating axis).
+    pub cache: PairCache,
 }
 
 impl PairState {

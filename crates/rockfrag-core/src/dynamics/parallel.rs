@@ -3,10 +3,10 @@
 //! of threads, so results are bit-identical for 1 or N threads.
 //!
 //! Two grains: `each_mut`/`each_mut2` for costly items (contact pairs, a narrow phase or a
-//! contact law each), `each_light_mut`/`each_light_mut2` for the few-nanosecond body updates of
-//! the integrator, where a fork-join (a few µs) only pays on thousands of bodies (measured on
-//! 500 rocks: the integration took 70 µs per step on 1 thread and 98 µs on 2 with the pairs'
-//! grain).
+//! contact law each, a body's rotation step), `each_light_mut`/`each_light_mut2` for the
+//! few-nanosecond body updates of the integrator, where a fork-join (a few µs) only pays on
+//! thousands of bodies (measured on 500 rocks: the integration took 70 µs per step on 1 thread
+//! and 98 µs on 2 with the pairs' grain for every loop).
 use rayon::prelude::*;
 
 /// Below this many costly items a loop runs on the calling thread.

@@ -10,7 +10,7 @@
 //! ```
 //! Tangential displacements use the mid-step velocities, which are exactly those of the drift.
 use super::error::EngineError;
-use super::parallel::{self, each_light_mut, each_light_mut2};
+use super::parallel::{self, each_light_mut, each_light_mut2, each_mut, each_mut2};
 use super::rotation::{angular_velocity, free_rotor_step};
 use super::world::World;
 use crate::contact::history::{merge_pairs, Contactee};
@@ -99,7 +99,8 @@ impl World {
             }
         });
         let (q, l, inertia) = (&b.orientations, &b.angular_momenta, &b.inertias);
-        each_light_mut(&mut b.angular_velocities, |i, w| {
+        // ω from L and the rotated inertia: tens of flops a body, the costly grain.
+        each_mut(&mut b.angular_velocities, |i, w| {
             if moves(i) {
                 *w = angular_velocity(q[i], l[i], inertia[i]);
             }
@@ -123,7 +124,8 @@ impl World {
             }
         });
         let (l, inertia) = (&b.angular_momenta, &b.inertias);
-        each_light_mut2(&mut b.orientations, &mut b.angular_velocities, |i, q, w| {
+        // The free-rotor step (sines and cosines) and ω: the costly grain.
+        each_mut2(&mut b.orientations, &mut b.angular_velocities, |i, q, w| {
             if moves(i) && l[i] != Vec3::ZERO {
                 free_rotor_step(q, l[i], inertia[i], h);
                 *w = angular_velocity(*q, l[i], inertia[i]);
