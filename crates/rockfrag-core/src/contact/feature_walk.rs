@@ -275,8 +275,8 @@ fn other_face(edge: &EdgeRecord, f: u32) -> u32 {
 pub struct Survey {
     /// Least overlap among the neighbours that are facets (m; ∞ if none).
     pub neighbour_overlap: f64,
-    /// The neighbour of least overlap (the first of equal ones), with its support, and the
-    /// overlap of the next (m; ∞ if none).
+    /// The neighbour of least overlap (the first of equal ones) and its support vertex
+    /// (`Feature::Unknown` if none).
     pub rival: (Feature, u32),
     /// The second least overlap among the neighbours (m; ∞ if none).
     pub second_overlap: f64,

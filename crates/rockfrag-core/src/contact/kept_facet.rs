@@ -1,7 +1,7 @@
-//! A touching pair's facet kept from step to step with a certificate, so that while the two
-//! bodies barely move relative to each other the contact's overlap is computed from a few
-//! vectors kept in the pair, without the feature walk's reads of the two shapes (scattered
-//! over a bed of thousands of shapes, each a cache miss).
+//! A pair's facet (touching, or apart since it was) kept from step to step with a
+//! certificate, so that while the two bodies barely move relative to each other the overlap
+//! is computed from a few vectors kept in the pair, without the feature walk's reads of the two
+//! shapes (scattered over a bed of thousands of shapes, each a cache miss).
 //!
 //! The walk settles on a facet F whose overlap o_F is below that of every neighbour i (by
 //! o_i − o_F) at the relative pose (R₀, t₀) of b in a's frame. At a later pose (R, t), with
@@ -9,15 +9,17 @@
 //! τ = |t − t₀|, each facet's overlap has changed by at most τ + k ρ, k its rate (below). So if
 //! (k_i + k_F) ρ + 2τ < o_i − o_F for every neighbour, F is still below them, and a walk from
 //! F would stop at F at once: the kept facet is the walk's, and its overlap is computed by the
-//! walk's own formulas ([`PairFrame::face_a_at`], [`PairFrame::face_b_at`],
-//! [`super::feature_walk::edge_pair`]) from the kept vectors, bit for bit the walk's. Kept as
+//! walk's own formulas (`PairFrame::face_a_at`, `PairFrame::face_b_at`,
+//! `feature_walk::edge_pair`) from the kept vectors, bit for bit the walk's. Kept as
 //! one margin m = min_i (o_i − o_F) and one rate K = max_i k_i + k_F, the test is
 //! K ρ + 2τ < m. It also requires ρ below [`MAX_TURN`] and τ below [`MAX_SHIFT`] R_b (the
 //! rates use these caps), ρ below the turn at which an edge-pair test among F and its
 //! neighbours could change its outcome (a neighbour becoming a facet, or F ceasing to be one)
 //! and below the sine of the angle of each edge pair among them (so their axes turn
 //! continuously), and, for a face F, below the turn at which its support vertex could be
-//! overtaken by a neighbour vertex ([`super::shape::ContactShape::support_turn`]).
+//! overtaken by a neighbour vertex ([`super::shape::ContactShape::support_turn`]). When only
+//! the neighbour of least overlap (the rival) is too close for the test, the margin to the
+//! second is tested instead and the rival evaluated from the shapes ([`KeptFacet::facet`]).
 //!
 //! The rates (R_a, R_b the bodies' bounding radii about their centroids):
 //! - a face of a, o = offset − min_y n·(R y + t): b's points move by at most R_b ρ + τ, so

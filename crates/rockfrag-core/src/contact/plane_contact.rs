@@ -28,7 +28,7 @@ pub const NEAR_VERTICES: usize = 8;
 /// Slack of [`NearVertices`], in bounding radii: the vertices within it of the plane are kept.
 const NEAR_SLACK: f64 = 0.05;
 
-/// The vertices of a body near a wall (depth above −s, s = [`NEAR_SLACK`] bounding radii),
+/// The vertices of a body near a wall (depth above −s, s = `NEAR_SLACK` bounding radii),
 /// kept in vertex order with the body-frame wall normal and plane offset they were found at.
 /// A vertex's depth d_k = base − n·v_k changes by at most |Δbase| + |Δn| R as the body moves
 /// and turns (|v_k| ≤ R), so while that stays below s the vertices not kept are still clear of
