@@ -52,8 +52,9 @@ pub struct PairCache {
     /// Whether the last evaluation found the bodies overlapping (then the cached axis is the
     /// contact normal, which cannot separate them, and its test is skipped).
     pub touching: bool,
-    /// The facet of the Minkowski difference that gave the overlap, while touching: where the
-    /// next step's feature walk starts.
+    /// The facet of the Minkowski difference that gave the overlap (while touching) or that
+    /// separates the bodies (while apart since a facet was found): where the next step's
+    /// feature walk starts. `Unknown`: none.
     pub feature: Feature,
     /// The other body's vertex supporting that facet (see `feature_walk::Facet::support`).
     pub support: u32,
