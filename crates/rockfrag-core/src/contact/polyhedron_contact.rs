@@ -205,22 +205,25 @@ fn clipped_centre(a: Placed, b: Placed, normal: Vec3, face: Option<(bool, usize)
 
 /// The weighted centre of the incident face `inc_loop` clipped by the reference face
 /// `ref_loop` with outward normal `n` and plane offset `offset` (see `clipped_centre`; each
-/// in its body's frame), in `polygon`.
+/// in its body's frame), in `polygon`. The clipping is done in the reference body's frame:
+/// the incident loop is moved into it once, the side planes are the reference loop's own, and
+/// only the centre is moved back to the world.
 fn clip_and_weigh(polygon: &mut Polygon, reference: Placed, n: Vec3, offset: f64, ref_loop: &impl FaceLoop, incident: Placed, inc_loop: &impl FaceLoop) -> Option<Vec3> {
     polygon.clear();
-    let ref_normal = reference.orientation * n;
-    let ref_offset = ref_normal.dot(reference.position) + offset;
+    let to_reference = reference.orientation.inverse();
+    let rotation = Mat3::from_quat(to_reference * incident.orientation);
+    let shift = to_reference * (incident.position - reference.position);
     for k in 0..inc_loop.vertex_count() {
-        if !polygon.push(incident.to_world(inc_loop.vertex(k))) {
+        if !polygon.push(rotation * inc_loop.vertex(k) + shift) {
             return None;
         }
     }
     let count = ref_loop.vertex_count();
-    let centre = (0..count).map(|k| reference.to_world(ref_loop.vertex(k))).fold(Vec3::ZERO, |s, p| s + p) / count as f64;
+    let centre = (0..count).map(|k| ref_loop.vertex(k)).fold(Vec3::ZERO, |s, p| s + p) / count as f64;
     for k in 0..count {
-        let p = reference.to_world(ref_loop.vertex(k));
-        let q = reference.to_world(ref_loop.vertex((k + 1) % count));
-        let mut side = (q - p).cross(ref_normal);
+        let p = ref_loop.vertex(k);
+        let q = ref_loop.vertex((k + 1) % count);
+        let mut side = (q - p).cross(n);
         if side.dot(centre - p) > 0.0 {
             side = -side;
         }
@@ -229,10 +232,10 @@ fn clip_and_weigh(polygon: &mut Polygon, reference: Placed, n: Vec3, offset: f64
             return None;
         }
     }
-    let deepest = polygon.points().iter().map(|&p| ref_offset - ref_normal.dot(p)).fold(0.0, f64::max);
+    let deepest = polygon.points().iter().map(|&p| offset - n.dot(p)).fold(0.0, f64::max);
     let (mut weight, mut weighted, mut depth_w) = (0.0, Vec3::ZERO, 0.0);
     for &p in polygon.points() {
-        let depth = ref_offset - ref_normal.dot(p);
+        let depth = offset - n.dot(p);
         if depth > 0.0 {
             let w = (depth / deepest).powi(SMOOTH_MAX_EXPONENT - 1);
             weight += w;
@@ -240,7 +243,7 @@ fn clip_and_weigh(polygon: &mut Polygon, reference: Placed, n: Vec3, offset: f64
             depth_w += w * depth;
         }
     }
-    (weight > 0.0).then(|| weighted / weight + ref_normal * (0.5 * depth_w / weight))
+    (weight > 0.0).then(|| reference.to_world(weighted / weight + n * (0.5 * depth_w / weight)))
 }
 
 #[cfg(test)]

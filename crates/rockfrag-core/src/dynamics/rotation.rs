@@ -6,15 +6,34 @@
 //! kinetic energy error stays bounded (symplectic, time-reversible, second order).
 use crate::math::{Rot3, Vec3};
 
-/// One exact rotation about body axis `axis` (0, 1, 2) by the angle h · L_k / I_k.
+/// Largest |x| for which [`sin_cos`] uses its polynomials (the rotation of a body in one
+/// step is far below it: 1e-5 rad at ω = 1 rad/s and dt = 1e-5 s).
+const SMALL_ANGLE: f64 = 1.0 / 64.0;
+
+/// sin x and cos x: for |x| ≤ [`SMALL_ANGLE`] by their Taylor polynomials to x⁹ and x¹⁰, whose
+/// remainders (below x¹¹/11! and x¹²/12!, < 1e-27 relative) vanish against the rounding, and by
+/// libm otherwise. Hand-written: libm's sincos costs ≈ 20 ns, and every awake body calls it
+/// five times per step.
+fn sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > SMALL_ANGLE {
+        return x.sin_cos();
+    }
+    let x2 = x * x;
+    let sin = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))));
+    let cos = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
+    (sin, cos)
+}
+
+/// One exact rotation about body axis `axis` (0, 1, 2) by the angle θ = h · L_k / I_k, from the
+/// sine and cosine of θ/2 (sin θ = 2 sin(θ/2) cos(θ/2), cos θ = 1 − 2 sin²(θ/2)).
 fn rotate_about(q: &mut Rot3, l_body: &mut Vec3, inertia: Vec3, axis: usize, h: f64) {
     let angle = h * l_body[axis] / inertia[axis];
-    let (s, c) = angle.sin_cos();
+    let (hs, hc) = sin_cos(0.5 * angle);
+    let (s, c) = (2.0 * hs * hc, 1.0 - 2.0 * hs * hs);
     let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
     let (li, lj) = (l_body[i], l_body[j]);
     l_body[i] = c * li + s * lj;
     l_body[j] = -s * li + c * lj;
-    let (hs, hc) = (0.5 * angle).sin_cos();
     let mut v = Vec3::ZERO;
     v[axis] = hs;
     *q = *q * Rot3::from_xyzw(v.x, v.y, v.z, hc);
@@ -88,6 +107,19 @@ mod tests {
         assert!(max_de < 1e-6, "energy drift {max_de}");
         assert!(angle_error < 1e-4, "orientation error {angle_error}");
         assert!(flips >= 2, "the intermediate-axis instability must show: {flips}");
+    }
+
+    #[test]
+    fn small_angle_sine_and_cosine_are_libms_to_rounding() {
+        let mut worst = 0.0f64;
+        for k in 0..=20_000 {
+            let x = SMALL_ANGLE * (k as f64 / 10_000.0 - 1.0) * (1.0 + 1e-3 * (k as f64).sin());
+            let ((s, c), (ls, lc)) = (sin_cos(x), x.sin_cos());
+            worst = worst.max((s - ls).abs() / ls.abs().max(f64::MIN_POSITIVE)).max((c - lc).abs());
+        }
+        assert!(worst <= 4.0 * f64::EPSILON, "largest difference from libm {worst:e}");
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        assert_eq!(sin_cos(0.1), 0.1f64.sin_cos());
     }
 
     #[test]
