@@ -14,11 +14,11 @@ pub enum Contactee {
     Wall(usize),
 }
 
-/// State of one candidate pair (body a, contactee b). Laid out in declaration order with the
-/// narrow phase's cache (most of the bytes) last, so that what the laws and the accumulation
-/// read of a pair lies in a few adjacent cache lines.
+/// State of one candidate pair (body a, contactee b): what the contact laws and the
+/// accumulation read and write. The narrow phase's cache of the pair (three to four times its
+/// size) lies in its own array beside it ([`PairList`]), so that the laws' and the
+/// accumulation's passes stream through these alone.
 #[derive(Clone, Debug, PartialEq)]
-#[repr(C)]
 pub struct PairState {
     /// Id of body a (the lower id for body pairs).
     pub a: u64,
@@ -63,8 +63,6 @@ pub struct PairState {
     pub torque_a: Vec3,
     /// Torque on b about its centroid (N m).
     pub torque_b: Vec3,
-    /// Narrow-phase cache (kept facet, faces and supports, separating axis).
-    pub cache: PairCache,
 }
 
 impl PairState {
@@ -75,7 +73,6 @@ impl PairState {
             b,
             ia,
             ib,
-            cache: PairCache::default(),
             geometry: None,
             normal_history: NormalHistory::default(),
             spring: Vec3::ZERO,
@@ -106,10 +103,10 @@ impl PairState {
         self.last_overlap == 0.0 && self.normal_history.max_overlap == 0.0 && self.spring == Vec3::ZERO && self.force_a == Vec3::ZERO && self.elastic == 0.0
     }
 
-    /// Forget the contact (it opened): history, forces, loading work. The cache is kept.
+    /// Forget the contact (it opened): history, forces, loading work (the narrow phase's cache
+    /// of the pair is kept, in its own array).
     pub fn open(&mut self) {
-        let cache = self.cache;
-        *self = PairState { cache, ..PairState::new(self.a, self.b, self.ia, self.ib) };
+        *self = PairState::new(self.a, self.b, self.ia, self.ib);
     }
 }
 
@@ -134,34 +131,73 @@ pub struct PairGate {
 }
 
 impl PairGate {
-    /// The gate of `p`.
-    pub fn of(p: &PairState) -> Self {
-        PairGate { ia: p.ia as u32, ib: p.ib as u32, clearance: p.cache.clearance, evaluated: false }
+    /// The gate of `p` with narrow-phase cache `cache`.
+    pub fn of(p: &PairState, cache: &PairCache) -> Self {
+        PairGate { ia: p.ia as u32, ib: p.ib as u32, clearance: cache.clearance, evaluated: false }
     }
 }
 
-/// Rebuild `pairs` as the sorted list `keys` ((a id, a index, contactee, b index)), keeping the
-/// state of every pair present in both (both lists sorted by key). `scratch` is reused.
-pub fn merge_pairs(pairs: &mut Vec<PairState>, keys: &[(u64, usize, Contactee, usize)], scratch: &mut Vec<PairState>) {
-    scratch.clear();
-    let mut old = pairs.drain(..).peekable();
-    for &(a, ia, b, ib) in keys {
-        while old.peek().is_some_and(|p| p.key() < (a, b)) {
-            old.next();
-        }
-        let state = match old.peek() {
-            Some(p) if p.key() == (a, b) => {
-                let mut s = old.next().unwrap();
-                s.ia = ia;
-                s.ib = ib;
-                s
-            }
-            _ => PairState::new(a, b, ia, ib),
-        };
-        scratch.push(state);
+/// Candidate pairs sorted by key, in two parallel arrays: `caches[k]` is the narrow phase's
+/// cache (type `C`) of `states[k]`.
+#[derive(Clone, Debug, Default)]
+pub struct PairList<C> {
+    /// The pairs' states.
+    pub states: Vec<PairState>,
+    /// Their narrow-phase caches.
+    pub caches: Vec<C>,
+}
+
+impl<C: Default> PairList<C> {
+    /// Number of pairs.
+    pub fn len(&self) -> usize {
+        self.states.len()
     }
-    drop(old);
-    std::mem::swap(pairs, scratch);
+
+    /// Whether there is no pair.
+    pub fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+
+    /// Rebuild the list as the sorted list `keys` ((a id, a index, contactee, b index)),
+    /// keeping the state and cache of every pair present in both (both sorted by key).
+    /// `scratch` is reused.
+    pub fn merge(&mut self, keys: &[(u64, usize, Contactee, usize)], scratch: &mut PairList<C>) {
+        scratch.states.clear();
+        scratch.caches.clear();
+        let mut old = self.states.drain(..).zip(self.caches.drain(..)).peekable();
+        for &(a, ia, b, ib) in keys {
+            while old.peek().is_some_and(|(p, _)| p.key() < (a, b)) {
+                old.next();
+            }
+            let (state, cache) = match old.peek() {
+                Some((p, _)) if p.key() == (a, b) => {
+                    let (mut s, cache) = old.next().unwrap();
+                    s.ia = ia;
+                    s.ib = ib;
+                    (s, cache)
+                }
+                _ => (PairState::new(a, b, ia, ib), C::default()),
+            };
+            scratch.states.push(state);
+            scratch.caches.push(cache);
+        }
+        drop(old);
+        std::mem::swap(self, scratch);
+    }
+
+    /// Keep the pairs (with their caches) for which `keep` returns true, in order.
+    pub fn retain(&mut self, mut keep: impl FnMut(&mut PairState) -> bool) {
+        let mut kept = 0;
+        for k in 0..self.states.len() {
+            if keep(&mut self.states[k]) {
+                self.states.swap(kept, k);
+                self.caches.swap(kept, k);
+                kept += 1;
+            }
+        }
+        self.states.truncate(kept);
+        self.caches.truncate(kept);
+    }
 }
 
 #[cfg(test)]
@@ -170,14 +206,24 @@ mod tests {
 
     #[test]
     fn merge_keeps_history_of_surviving_pairs_only() {
-        let mut pairs = vec![PairState::new(1, Contactee::Body(2), 0, 1), PairState::new(1, Contactee::Body(3), 0, 2), PairState::new(2, Contactee::Wall(0), 1, 0)];
-        pairs[1].loading_work = 5.0;
-        pairs[2].loading_work = 7.0;
+        let states = vec![PairState::new(1, Contactee::Body(2), 0, 1), PairState::new(1, Contactee::Body(3), 0, 2), PairState::new(2, Contactee::Wall(0), 1, 0)];
+        let mut pairs = PairList { states, caches: vec![1u32, 2, 3] };
+        pairs.states[1].loading_work = 5.0;
+        pairs.states[2].loading_work = 7.0;
         let keys = [(1, 0, Contactee::Body(3), 1), (2, 0, Contactee::Wall(0), 0), (4, 1, Contactee::Body(5), 2)];
-        let mut scratch = Vec::new();
-        merge_pairs(&mut pairs, &keys, &mut scratch);
-        let works: Vec<f64> = pairs.iter().map(|p| p.loading_work).collect();
+        pairs.merge(&keys, &mut PairList::default());
+        let works: Vec<f64> = pairs.states.iter().map(|p| p.loading_work).collect();
         assert_eq!(works, vec![5.0, 7.0, 0.0]);
-        assert_eq!((pairs[0].ia, pairs[0].ib), (0, 1), "indices refreshed");
+        assert_eq!(pairs.caches, vec![2, 3, 0], "caches travel with their pairs, new ones are fresh");
+        assert_eq!((pairs.states[0].ia, pairs.states[0].ib), (0, 1), "indices refreshed");
+    }
+
+    #[test]
+    fn retain_keeps_states_and_caches_together_in_order() {
+        let states = (0..5).map(|k| PairState::new(k, Contactee::Wall(0), k as usize, 0)).collect();
+        let mut pairs = PairList { states, caches: vec![10u32, 11, 12, 13, 14] };
+        pairs.retain(|p| p.a % 2 == 0);
+        assert_eq!(pairs.states.iter().map(|p| p.a).collect::<Vec<_>>(), vec![0, 2, 4]);
+        assert_eq!(pairs.caches, vec![10, 12, 14]);
     }
 }

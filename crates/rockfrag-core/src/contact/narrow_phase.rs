@@ -67,8 +67,6 @@ pub struct PairCache {
     pub faces: KeptFaces,
     /// The support vertices of a and b along the cached axis, kept while the pair is apart.
     pub supports: [KeptSupport; 2],
-    /// A body's vertices near the wall, for a pair with a wall.
-    pub near: NearVertices,
 }
 
 /// Contact detection between convex bodies and against planes.
@@ -77,8 +75,9 @@ pub trait NarrowPhase: Send + Sync {
     /// swapping a and b flips the normal and keeps overlap and point.
     fn polyhedra(&self, a: Placed, b: Placed, cache: &mut PairCache) -> Option<ContactGeometry>;
     /// Contact of a convex body with the half-space behind the plane through `point` with
-    /// unit outward `normal`; the returned normal points from the body into the wall.
-    fn plane(&self, body: Placed, point: Vec3, normal: Vec3, cache: &mut PairCache) -> Option<ContactGeometry>;
+    /// unit outward `normal`; the returned normal points from the body into the wall. `near`
+    /// is the pair's cache: the body's vertices near the wall.
+    fn plane(&self, body: Placed, point: Vec3, normal: Vec3, near: &mut NearVertices) -> Option<ContactGeometry>;
 }
 
 /// The default narrow phase: depth-weighted vertex centroid against planes
@@ -92,7 +91,7 @@ impl NarrowPhase for ClipNarrowPhase {
         super::polyhedron_contact::polyhedron_contact(a, b, cache)
     }
 
-    fn plane(&self, body: Placed, point: Vec3, normal: Vec3, cache: &mut PairCache) -> Option<ContactGeometry> {
-        super::plane_contact::plane_contact(body, point, normal, &mut cache.near)
+    fn plane(&self, body: Placed, point: Vec3, normal: Vec3, near: &mut NearVertices) -> Option<ContactGeometry> {
+        super::plane_contact::plane_contact(body, point, normal, near)
     }
 }

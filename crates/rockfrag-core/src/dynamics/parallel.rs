@@ -2,7 +2,7 @@
 //! thread hand-off costs more than it saves. Each item is computed the same way on any number
 //! of threads, so results are bit-identical for 1 or N threads.
 //!
-//! Two grains: `each_mut`/`each_mut2` for costly items (contact pairs, a narrow phase or a
+//! Two grains: `each_mut`/`each_mut2`/`each_mut3` for costly items (contact pairs, a narrow phase or a
 //! contact law each, a body's rotation step), `each_light_mut`/`each_light_mut2` for the
 //! few-nanosecond body updates of the integrator, where a fork-join (a few µs) only pays on
 //! thousands of bodies (measured on 500 rocks: the integration took 70 µs per step on 1 thread
@@ -57,6 +57,15 @@ pub fn each_mut<A: Send>(a: &mut [A], f: impl Fn(usize, &mut A) + Sync + Send) {
 /// `f(i, &mut a[i], &mut b[i])` for every i (equal lengths; costly items).
 pub fn each_mut2<A: Send, B: Send>(a: &mut [A], b: &mut [B], f: impl Fn(usize, &mut A, &mut B) + Sync + Send) {
     each2(a, b, PARALLEL_MIN, CHUNK, f);
+}
+
+/// `f(i, &mut a[i], &mut b[i], &mut c[i])` for every i (equal lengths; costly items).
+pub fn each_mut3<A: Send, B: Send, C: Send>(a: &mut [A], b: &mut [B], c: &mut [C], f: impl Fn(usize, &mut A, &mut B, &mut C) + Sync + Send) {
+    if parallel(a.len(), PARALLEL_MIN) {
+        a.par_iter_mut().zip(b.par_iter_mut()).zip(c.par_iter_mut()).with_min_len(CHUNK).enumerate().for_each(|(i, ((x, y), z))| f(i, x, y, z));
+    } else {
+        a.iter_mut().zip(b.iter_mut()).zip(c.iter_mut()).enumerate().for_each(|(i, ((x, y), z))| f(i, x, y, z));
+    }
 }
 
 /// `f(i, &mut a[i])` for every i (light items).

@@ -9,7 +9,9 @@ use super::time_step::{body_bound, TimeStep};
 use super::timings::StepTimings;
 use super::wall::Wall;
 use crate::contact::broad_phase::SweepAndPrune;
-use crate::contact::history::{Contactee, PairGate, PairState};
+use crate::contact::history::{Contactee, PairGate, PairList, PairState};
+use crate::contact::narrow_phase::PairCache;
+use crate::contact::plane_contact::NearVertices;
 use crate::contact::narrow_phase::{ClipNarrowPhase, NarrowPhase};
 use crate::contact::pair_law::{particle_stiffness, DEFAULT_TANGENTIAL_RATIO};
 use crate::contact::shape::ContactShape;
@@ -61,12 +63,13 @@ pub struct World {
     pub(super) next_id: BodyId,
     pub(super) walls: Vec<Wall>,
     /// Body-body candidate pairs, sorted by (a id, b id).
-    pub(super) pairs: Vec<PairState>,
-    /// `gates[k]` is the compact state of `pairs[k]` that the force pass reads first.
+    pub(super) pairs: PairList<PairCache>,
+    /// `gates[k]` is the compact state of pair k that the force pass reads first.
     pub(super) gates: Vec<PairGate>,
-    /// Body-wall candidate pairs, sorted by (body id, wall).
-    pub(super) wall_pairs: Vec<PairState>,
-    pub(super) scratch_pairs: Vec<PairState>,
+    /// Body-wall candidate pairs, sorted by (body id, wall), with the vertices near the wall.
+    pub(super) wall_pairs: PairList<NearVertices>,
+    pub(super) scratch_pairs: PairList<PairCache>,
+    pub(super) scratch_wall_pairs: PairList<NearVertices>,
     pub(super) candidate_keys: Vec<(u64, usize, Contactee, usize)>,
     pub(super) index_pairs: Vec<(usize, usize)>,
     pub(super) inflated: Vec<f64>,
@@ -122,10 +125,11 @@ impl World {
             index_of: HashMap::new(),
             next_id: 0,
             walls: Vec::new(),
-            pairs: Vec::new(),
+            pairs: PairList::default(),
             gates: Vec::new(),
-            wall_pairs: Vec::new(),
-            scratch_pairs: Vec::new(),
+            wall_pairs: PairList::default(),
+            scratch_pairs: PairList::default(),
+            scratch_wall_pairs: PairList::default(),
             candidate_keys: Vec::new(),
             index_pairs: Vec::new(),
             inflated: Vec::new(),
@@ -254,7 +258,7 @@ impl World {
 
     fn after_removal(&mut self, removed: &[BodyId]) {
         let gone = |p: &PairState| removed.contains(&p.a) || matches!(p.b, Contactee::Body(b) if removed.contains(&b));
-        self.restructured += self.pairs.iter().chain(&self.wall_pairs).filter(|p| gone(p)).map(|p| p.elastic).sum::<f64>();
+        self.restructured += self.all_pairs().filter(|p| gone(p)).map(|p| p.elastic).sum::<f64>();
         self.store_gates();
         self.index_of = self.bodies.ids.iter().enumerate().map(|(i, &id)| (id, i)).collect();
         let index_of = &self.index_of;
@@ -269,8 +273,8 @@ impl World {
             }
             true
         };
-        self.pairs.retain_mut(keep);
-        self.wall_pairs.retain_mut(keep);
+        self.pairs.retain(keep);
+        self.wall_pairs.retain(keep);
         self.structure_changed();
     }
 
@@ -622,15 +626,18 @@ impl World {
             e.kinetic_rotational += 0.5 * b.angular_velocities[i].dot(b.angular_momenta[i]);
             e.potential -= b.masses[i] * self.gravity.dot(b.positions[i]);
         }
-        e.elastic = self.pairs.iter().chain(&self.wall_pairs).map(|p| p.elastic).sum();
+        e.elastic = self.all_pairs().map(|p| p.elastic).sum();
         e
+    }
+
+    /// Every candidate pair's state: the body pairs, then the wall pairs.
+    fn all_pairs(&self) -> impl Iterator<Item = &PairState> {
+        self.pairs.states.iter().chain(&self.wall_pairs.states)
     }
 
     /// Every touching contact.
     pub fn contacts(&self) -> Vec<ContactInfo> {
-        self.pairs
-            .iter()
-            .chain(&self.wall_pairs)
+        self.all_pairs()
             .filter_map(|p| {
                 let g = p.geometry?;
                 Some(ContactInfo { a: p.a, b: p.b, point: g.point, normal: g.normal, overlap: g.overlap, normal_force: p.normal_force, tangential_force: p.spring, loading_work: p.loading_work })

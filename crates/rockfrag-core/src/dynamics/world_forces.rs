@@ -6,11 +6,11 @@
 //! read only its gate.
 use super::body::Bodies;
 use super::error::EngineError;
-use super::parallel::{each_light_mut, each_mut, each_mut2};
+use super::parallel::{each_light_mut, each_mut, each_mut2, each_mut3};
 use super::sleep::UNBALANCED_WAKE;
 use super::world::{EnergyPartition, World};
 use crate::contact::history::{Contactee, PairGate, PairState};
-use crate::contact::narrow_phase::{NarrowPhase, Placed};
+use crate::contact::narrow_phase::{NarrowPhase, PairCache, Placed};
 use crate::contact::normal_law::walton_braun;
 use crate::contact::pair_law::{pair_law, particle_stiffness, PairLaw};
 use crate::contact::tangential_law::coulomb_spring;
@@ -47,7 +47,7 @@ fn reach_of_motion(b: &Bodies, i: usize, dt: f64) -> f64 {
 
 /// Narrow phase of a body pair; `reach[i]` is [`reach_of_motion`] of body i. A pair whose
 /// gate clearance stays positive after the bodies' reach is apart and is not read.
-fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, gate: &mut PairGate, reach: &[f64]) {
+fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, gate: &mut PairGate, cache: &mut PairCache, reach: &[f64]) {
     let clearance = gate.clearance - reach[gate.ia as usize] - reach[gate.ib as usize];
     if clearance > 0.0 {
         gate.clearance = clearance;
@@ -57,12 +57,12 @@ fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, gat
     let radii = b.radii[p.ia] + b.radii[p.ib];
     let distance = (b.positions[p.ia] - b.positions[p.ib]).length();
     p.geometry = if distance > radii {
-        p.cache.clearance = distance - radii;
+        cache.clearance = distance - radii;
         None
     } else {
-        narrow.polyhedra(placed(b, p.ia), placed(b, p.ib), &mut p.cache)
+        narrow.polyhedra(placed(b, p.ia), placed(b, p.ib), cache)
     };
-    gate.clearance = p.cache.clearance;
+    gate.clearance = cache.clearance;
 }
 
 fn point_velocity(b: &Bodies, i: usize, point: Vec3) -> Vec3 {
@@ -160,29 +160,29 @@ impl World {
         // (`store_gates` dropped the old ones).
         if self.gates.len() != self.pairs.len() {
             self.gates.clear();
-            self.gates.extend(self.pairs.iter().map(PairGate::of));
+            self.gates.extend(self.pairs.states.iter().zip(&self.pairs.caches).map(|(p, cache)| PairGate::of(p, cache)));
         }
-        each_mut2(&mut self.pairs, &mut self.gates, |_, p, gate| {
+        each_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, p, gate, cache| {
             gate.evaluated = false;
             if b.moves(gate.ia as usize) || b.moves(gate.ib as usize) {
-                narrow_body_pair(b, narrow, p, gate, reach);
+                narrow_body_pair(b, narrow, p, gate, cache, reach);
             }
         });
         let walls = &self.walls;
-        each_mut(&mut self.wall_pairs, |_, p| {
+        each_mut2(&mut self.wall_pairs.states, &mut self.wall_pairs.caches, |_, p, near| {
             if active(b, p) {
                 let w = walls[p.ib];
-                p.geometry = narrow.plane(placed(b, p.ia), w.point, w.normal, &mut p.cache);
+                p.geometry = narrow.plane(placed(b, p.ia), w.point, w.normal, near);
             }
         });
         let t1 = Instant::now();
         let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, dt, contact_damping: self.contact_damping };
-        each_mut2(&mut self.pairs, &mut self.gates, |_, p, gate| {
+        each_mut2(&mut self.pairs.states, &mut self.gates, |_, p, gate| {
             if gate.evaluated {
                 apply_laws(&cx, p);
             }
         });
-        each_mut(&mut self.wall_pairs, |_, p| {
+        each_mut(&mut self.wall_pairs.states, |_, p| {
             if active(cx.bodies, p) {
                 apply_laws(&cx, p);
             }
@@ -202,8 +202,8 @@ impl World {
         b.loading_energies.iter_mut().for_each(|e| *e = 0.0);
         b.peak_contacts.iter_mut().for_each(|p| *p = None);
         let wake_speed = self.sleep.wake_speed;
-        let touching = self.pairs.iter().zip(&self.gates).filter(|(_, gate)| gate.clearance <= 0.0).map(|(p, _)| p);
-        for p in touching.chain(&self.wall_pairs) {
+        let touching = self.pairs.states.iter().zip(&self.gates).filter(|(_, gate)| gate.clearance <= 0.0).map(|(p, _)| p);
+        for p in touching.chain(&self.wall_pairs.states) {
             let Some(g) = p.geometry else { continue };
             let (ia, ib) = (p.ia, p.ib);
             let is_body = matches!(p.b, Contactee::Body(_));

@@ -13,7 +13,7 @@ use super::error::EngineError;
 use super::parallel::{self, each_light_mut, each_light_mut2, each_mut, each_mut2};
 use super::rotation::{angular_velocity, free_rotor_step};
 use super::world::World;
-use crate::contact::history::{merge_pairs, Contactee};
+use crate::contact::history::Contactee;
 use crate::math::Vec3;
 use std::time::Instant;
 
@@ -151,7 +151,7 @@ impl World {
         self.sweep.pairs(&b.positions, &self.inflated, |i, j| fixed[i] && fixed[j], &mut self.index_pairs);
         self.candidate_keys.clear();
         self.candidate_keys.extend(self.index_pairs.iter().map(|&(i, j)| (b.ids[i], i, Contactee::Body(b.ids[j]), j)));
-        merge_pairs(&mut self.pairs, &self.candidate_keys, &mut self.scratch_pairs);
+        self.pairs.merge(&self.candidate_keys, &mut self.scratch_pairs);
         self.candidate_keys.clear();
         for i in (0..b.len()).filter(|&i| !b.fixed[i]) {
             for (w, wall) in self.walls.iter().enumerate() {
@@ -160,7 +160,7 @@ impl World {
                 }
             }
         }
-        merge_pairs(&mut self.wall_pairs, &self.candidate_keys, &mut self.scratch_pairs);
+        self.wall_pairs.merge(&self.candidate_keys, &mut self.scratch_wall_pairs);
         b.anchors.copy_from_slice(&b.positions);
         self.pairs_dirty = false;
     }
@@ -168,8 +168,8 @@ impl World {
     /// Write the gates' clearances back into their pairs and drop the gates (before the pair
     /// list changes; the next force pass makes new ones).
     pub(super) fn store_gates(&mut self) {
-        for (p, g) in self.pairs.iter_mut().zip(&self.gates) {
-            p.cache.clearance = g.clearance;
+        for (cache, g) in self.pairs.caches.iter_mut().zip(&self.gates) {
+            cache.clearance = g.clearance;
         }
         self.gates.clear();
     }
