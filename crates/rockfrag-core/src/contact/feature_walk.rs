@@ -118,7 +118,7 @@ impl<'a> PairFrame<'a> {
 
     /// An edge of b given in b's frame, in a's frame.
     pub(super) fn placed(&self, e: Edge) -> Edge {
-        Edge { index: e.index, n0: self.r * e.n0, n1: self.r * e.n1, direction: self.r * e.direction, point: self.r * e.point + self.t }
+        Edge { index: e.index, n0: self.r * e.n0, n1: self.r * e.n1, direction: self.r * e.direction, inverse_length: e.inverse_length, point: self.r * e.point + self.t }
     }
 
     /// The rotation of b's frame into a's and b's origin in a's frame.
@@ -327,20 +327,22 @@ impl Round {
 }
 
 /// An edge with what the Minkowski-face test needs, in one body's frame (a's, once placed):
-/// its two faces' outward normals, their cross product (along the edge) and one end point.
+/// its two faces' outward normals, their cross product (along the edge) with its inverse
+/// length, and one end point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Edge {
     index: u32,
     n0: Vec3,
     n1: Vec3,
     direction: Vec3,
+    inverse_length: f64,
     point: Vec3,
 }
 
 impl Edge {
     /// Edge `index` from its record, in its body's frame.
     pub(super) fn of(record: &EdgeRecord, index: u32) -> Edge {
-        Edge { index, n0: record.normals[0], n1: record.normals[1], direction: record.direction, point: record.point }
+        Edge { index, n0: record.normals[0], n1: record.normals[1], direction: record.direction, inverse_length: record.inverse_length, point: record.point }
     }
 
     /// Its first end point.
@@ -357,7 +359,7 @@ pub(super) struct EdgeTest {
     /// outcome can change: each product of the test keeps its sign while both its factors do,
     /// and a factor n_b·u_a (n_a·R u_b) changes by at most ‖ΔR‖ |u_a| (‖ΔR‖ |u_b|).
     pub(super) turn: f64,
-    /// The sine of the angle between the edges.
+    /// The sine of the angle between the edges (computed for a facet only, 0 otherwise).
     pub(super) sine: f64,
     /// The distance between the two edges' points (0 unless a facet).
     pub(super) spread: f64,
@@ -373,19 +375,18 @@ pub(super) struct EdgeTest {
 pub(super) fn edge_test(a: &Edge, b: &Edge) -> EdgeTest {
     let (b0, b1) = (b.n0.dot(a.direction), b.n1.dot(a.direction));
     let (a0, a1) = (a.n0.dot(b.direction), a.n1.dot(b.direction));
-    let (length_a, length_b) = (a.direction.length(), b.direction.length());
     // The rotation at which each factor may change its sign.
-    let (tb0, tb1, ta0, ta1) = (b0.abs() / length_a, b1.abs() / length_a, a0.abs() / length_b, a1.abs() / length_b);
-    let cross = a.direction.cross(b.direction);
-    let sine = cross.length() / (length_a * length_b);
+    let (tb0, tb1, ta0, ta1) = (b0.abs() * a.inverse_length, b1.abs() * a.inverse_length, a0.abs() * b.inverse_length, a1.abs() * b.inverse_length);
     let (crossing_b, crossing_a, same_side) = (b0 * b1 < 0.0, a0 * a1 < 0.0, b0 * a1 < 0.0);
     if !(crossing_b && crossing_a && same_side) {
         // Not a facet while one failing condition keeps failing.
         let failing = |holds: bool, t: f64| if holds { 0.0 } else { t };
         let turn = failing(crossing_b, tb0.min(tb1)).max(failing(crossing_a, ta0.min(ta1))).max(failing(same_side, tb0.min(ta1)));
-        return EdgeTest { facet: None, turn, sine, spread: 0.0 };
+        return EdgeTest { facet: None, turn, sine: 0.0, spread: 0.0 };
     }
     let turn = tb0.min(tb1).min(ta0).min(ta1);
+    let cross = a.direction.cross(b.direction);
+    let sine = cross.length() * a.inverse_length * b.inverse_length;
     let Some(axis) = cross.try_normalize() else {
         return EdgeTest { facet: None, turn: 0.0, sine, spread: 0.0 };
     };
@@ -437,7 +438,8 @@ mod tests {
     }
 
     fn edge(n0: Vec3, n1: Vec3) -> Edge {
-        Edge { index: 0, n0, n1, direction: n0.cross(n1), point: Vec3::ZERO }
+        let direction = n0.cross(n1);
+        Edge { index: 0, n0, n1, direction, inverse_length: 1.0 / direction.length(), point: Vec3::ZERO }
     }
 
     #[test]

@@ -54,6 +54,8 @@ pub struct EdgeRecord {
     pub normals: [Vec3; 2],
     /// normals[0] × normals[1]: along the edge (not unit).
     pub direction: Vec3,
+    /// 1 / |direction|.
+    pub inverse_length: f64,
     /// Its first end vertex.
     pub point: Vec3,
     /// Its two faces.
@@ -147,7 +149,10 @@ impl ContactShape {
             .zip(&topology.edge_vertices)
             .map(|(&faces, &ends)| {
                 let normals = faces.map(|f| face_normals[f as usize]);
-                EdgeRecord { normals, direction: normals[0].cross(normals[1]), point: vertices[ends[0] as usize], faces, ends }
+                {
+                    let direction = normals[0].cross(normals[1]);
+                    EdgeRecord { normals, direction, inverse_length: 1.0 / direction.length(), point: vertices[ends[0] as usize], faces, ends }
+                }
             })
             .collect();
         Some(ContactShape {
