@@ -19,7 +19,10 @@
 //! continuously), and, for a face F, below the turn at which its support vertex could be
 //! overtaken by a neighbour vertex ([`super::shape::ContactShape::support_turn`]). When only
 //! the neighbour of least overlap (the rival) is too close for the test, the margin to the
-//! second is tested instead and the rival evaluated from the shapes ([`KeptFacet::facet`]).
+//! second is tested instead, with ρ also below the turn at which the rival's support vertex
+//! could be overtaken (an edge pair has none), and the rival evaluated from the vectors kept
+//! for it as for the facet ([`KeptFacet::facet`]). Two faces resting flat on each other are
+//! such a pair of near-tied facets, the face of a and the face of b.
 //!
 //! The rates (R_a, R_b the bodies' bounding radii about their centroids):
 //! - a face of a, o = offset − min_y n·(R y + t): b's points move by at most R_b ρ + τ, so
@@ -37,7 +40,7 @@
 use super::feature_walk::{edge_pair, edge_test, Edge, Facet, Feature, PairFrame, Survey};
 use crate::math::{Mat3, Vec3};
 
-/// What the facet's overlap is computed from, in each body's frame.
+/// What a facet's overlap is computed from, in each body's frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 enum Kept {
     /// Nothing kept.
@@ -61,10 +64,12 @@ pub struct KeptFacet {
     translation: Vec3,
     /// m: least neighbour overlap minus the facet's (m; ≤ 0: nothing certified).
     margin: f64,
-    /// The neighbour of least overlap and its support vertex, and the second least neighbour
-    /// overlap minus the facet's (m): while that margin certifies the other neighbours, only
-    /// the rival is evaluated (from the shapes) against the kept facet.
-    rival: (Feature, u32),
+    /// The neighbour of least overlap (the rival, kept as the facet is), the largest ‖ΔR‖ for
+    /// which its kept support vertex is certified, and the second least neighbour overlap
+    /// minus the facet's (m): while that margin certifies the other neighbours and that turn
+    /// the rival's support, only the rival is evaluated against the kept facet.
+    rival: Kept,
+    rival_turn: f64,
     rival_margin: f64,
     /// K: the largest neighbour rate plus the facet's (m).
     rate: f64,
@@ -99,7 +104,7 @@ pub fn edge_rate(radius_b: f64, spread: f64, sine: f64) -> f64 {
 impl Default for KeptFacet {
     /// Nothing kept: never reused.
     fn default() -> Self {
-        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margin: -1.0, rival: (Feature::Unknown, 0), rival_margin: -1.0, rate: 0.0, turn: 0.0, shift: 0.0 }
+        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margin: -1.0, rival: Kept::Nothing, rival_turn: 0.0, rival_margin: -1.0, rate: 0.0, turn: 0.0, shift: 0.0 }
     }
 }
 
@@ -121,33 +126,25 @@ impl KeptFacet {
         let (a, b) = frame.shapes();
         let (rotation, translation) = frame.pose();
         let radius_b = b.bounding_radius;
+        let kept = Kept::of(frame, facet.feature, facet.support);
         // The facet's own rate and largest turn.
-        let (kept, rate, turn) = match facet.feature {
-            Feature::Unknown => (Kept::Nothing, 0.0, 0.0),
-            Feature::FaceA(f) => {
-                let v = facet.support as usize;
-                let kept = Kept::FaceA { face: f, normal: a.face_normals[f as usize], offset: a.face_offsets[f as usize], support: facet.support, point: b.vertices[v] };
-                (kept, face_a_rate(radius_b), b.support_turn(v, rotation.transpose() * -facet.axis))
-            }
-            Feature::FaceB(g) => {
-                let (v, point) = (facet.support as usize, a.vertices[facet.support as usize]);
-                let kept = Kept::FaceB { face: g, normal: b.face_normals[g as usize], offset: b.face_offsets[g as usize], support: facet.support, point };
-                (kept, face_b_rate((point - translation).length(), radius_b), a.support_turn(v, facet.axis))
-            }
+        let (rate, turn) = match facet.feature {
+            Feature::Unknown => (0.0, 0.0),
+            Feature::FaceA(_) => (face_a_rate(radius_b), kept.support_turn(frame)),
+            Feature::FaceB(_) => (face_b_rate((a.vertices[facet.support as usize] - translation).length(), radius_b), kept.support_turn(frame)),
             Feature::Edges(ea, eb) => {
-                let end = |shape: &super::shape::ContactShape, e: u32| shape.vertices[shape.edges[e as usize].ends[1] as usize];
-                let (edge_a, edge_b) = (Edge::of(&a.edges[ea as usize], ea), Edge::of(&b.edges[eb as usize], eb));
-                let test = edge_test(&edge_a, &frame.placed(edge_b));
-                let kept = Kept::Edges { a: edge_a, b: edge_b, end_a: end(a, ea), end_b: end(b, eb) };
-                (kept, edge_rate(radius_b, test.spread, test.sine), test.turn.min(test.sine))
+                let test = edge_test(&Edge::of(&a.edges[ea as usize], ea), &frame.placed(Edge::of(&b.edges[eb as usize], eb)));
+                (edge_rate(radius_b, test.spread, test.sine), test.turn.min(test.sine))
             }
         };
+        let rival = Kept::of(frame, survey.rival.0, survey.rival.1);
         KeptFacet {
             kept,
             rotation,
             translation,
             margin: (survey.neighbour_overlap - facet.overlap).min(f64::MAX),
-            rival: survey.rival,
+            rival,
+            rival_turn: rival.support_turn(frame),
             rival_margin: (survey.second_overlap - facet.overlap).min(f64::MAX),
             rate: survey.rate + rate,
             turn: survey.turn.min(turn).min(MAX_TURN),
@@ -158,17 +155,14 @@ impl KeptFacet {
     /// The facet at the pose of `frame` if the certificate holds (the walk's facet, overlap and
     /// support, computed by the walk's formulas), `None` otherwise. When the margin to the
     /// neighbour of least overlap (the rival) no longer certifies, but the margin to the
-    /// others still does, the rival is evaluated from the shapes: the facet is the walk's if
-    /// the rival's overlap is not less (the walk moves only to a neighbour of less overlap).
+    /// others still does, the rival is evaluated from its kept vectors: the facet is the walk's
+    /// if the rival's overlap is not less (the walk moves only to a neighbour of less overlap).
     pub fn facet(&self, frame: &PairFrame) -> Option<Facet> {
-        match self.certified(frame)? {
-            Certified::Alone => self.kept_facet(frame),
-            Certified::BesideRival => {
-                let facet = self.kept_facet(frame)?;
-                let rival = frame.evaluate(self.rival.0, Some(self.rival.1))?;
-                (rival.overlap >= facet.overlap).then_some(facet)
-            }
+        let facet = self.kept.at(frame)?;
+        if self.certified(frame)? == Certified::BesideRival && self.rival.at(frame)?.overlap < facet.overlap {
+            return None;
         }
+        Some(facet)
     }
 
     /// Which margin certifies the kept facet at the pose of `frame`, if one does.
@@ -182,20 +176,10 @@ impl KeptFacet {
         let change = self.rate * turned + 2.0 * shift + ROUNDING;
         if change < self.margin {
             Some(Certified::Alone)
-        } else if change < self.rival_margin {
+        } else if change < self.rival_margin && turned < self.rival_turn {
             Some(Certified::BesideRival)
         } else {
             None
-        }
-    }
-
-    /// The kept facet computed at the pose of `frame`.
-    fn kept_facet(&self, frame: &PairFrame) -> Option<Facet> {
-        match self.kept {
-            Kept::Nothing => None,
-            Kept::FaceA { face, normal, offset, support, point } => Some(frame.face_a_at(face, normal, offset, support, point)),
-            Kept::FaceB { face, normal, offset, support, point } => Some(frame.face_b_at(face, normal, offset, support, point)),
-            Kept::Edges { a, b, .. } => edge_pair(&a, &frame.placed(b)),
         }
     }
 
@@ -207,6 +191,46 @@ impl KeptFacet {
             Kept::Nothing => frame.witness_mid(facet),
         }
     }
+}
+
+impl Kept {
+    /// What facet `feature` (with the other body's support vertex `support` for a face) is
+    /// computed from, read from the shapes of `frame`.
+    fn of(frame: &PairFrame, feature: Feature, support: u32) -> Kept {
+        let (a, b) = frame.shapes();
+        let end = |shape: &super::shape::ContactShape, e: u32| shape.vertices[shape.edges[e as usize].ends[1] as usize];
+        match feature {
+            Feature::Unknown => Kept::Nothing,
+            Feature::FaceA(f) => Kept::FaceA { face: f, normal: a.face_normals[f as usize], offset: a.face_offsets[f as usize], support, point: b.vertices[support as usize] },
+            Feature::FaceB(g) => Kept::FaceB { face: g, normal: b.face_normals[g as usize], offset: b.face_offsets[g as usize], support, point: a.vertices[support as usize] },
+            Feature::Edges(ea, eb) => Kept::Edges { a: Edge::of(&a.edges[ea as usize], ea), b: Edge::of(&b.edges[eb as usize], eb), end_a: end(a, ea), end_b: end(b, eb) },
+        }
+    }
+
+    /// The largest ‖ΔR‖ from the pose of `frame` for which a face's kept support vertex stays
+    /// the other body's support against it ([`super::shape::ContactShape::support_turn`]); ∞
+    /// for an edge pair, which is computed from its two edges alone.
+    fn support_turn(&self, frame: &PairFrame) -> f64 {
+        let (a, b) = frame.shapes();
+        let (rotation, _) = frame.pose();
+        match *self {
+            Kept::Nothing => 0.0,
+            Kept::FaceA { normal, support, .. } => b.support_turn(support as usize, rotation.transpose() * -normal),
+            Kept::FaceB { normal, support, .. } => a.support_turn(support as usize, -(rotation * normal)),
+            Kept::Edges { .. } => f64::INFINITY,
+        }
+    }
+
+    /// The facet computed from the kept vectors at the pose of `frame` (by the walk's formulas).
+    fn at(&self, frame: &PairFrame) -> Option<Facet> {
+        match *self {
+            Kept::Nothing => None,
+            Kept::FaceA { face, normal, offset, support, point } => Some(frame.face_a_at(face, normal, offset, support, point)),
+            Kept::FaceB { face, normal, offset, support, point } => Some(frame.face_b_at(face, normal, offset, support, point)),
+            Kept::Edges { a, b, .. } => edge_pair(&a, &frame.placed(b)),
+        }
+    }
+
 }
 
 /// Frobenius norm of a matrix: a bound of how far it moves any unit vector.
@@ -328,6 +352,7 @@ mod tests {
             }
         }
         let (reused, beside, changes) = total;
+        println!("kept facets: {reused} of 48000 steps reused, {beside} of them beside the rival, {changes} feature changes");
         assert!(beside > 500, "only {beside} steps were certified beside the rival");
         assert!(changes >= 20, "only {changes} feature changes: the motion does not test the certificate");
         assert!(reused > 12000, "only {reused} of 48000 steps reused the kept facet");
