@@ -267,19 +267,20 @@ fn other_face(edge: &EdgeRecord, f: u32) -> u32 {
     if edge.faces[0] == f { edge.faces[1] } else { edge.faces[0] }
 }
 
+/// Neighbours of a facet kept as its rivals by [`super::kept_facet`]: evaluated each step while
+/// the margin to the next neighbour certifies the others.
+pub const RIVALS: usize = 3;
+
 /// What a round of the walk saw around a facet, for keeping it ([`super::kept_facet`]): how far
-/// the overlaps of its neighbours lie above its own, how fast they can change with the
+/// the overlaps of its nearest neighbours lie above its own, how fast they can change with the
 /// relative pose, and how far b may turn relative to a before an edge-pair test among the
 /// neighbours can change its outcome.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Survey {
-    /// Least overlap among the neighbours that are facets (m; ∞ if none).
-    pub neighbour_overlap: f64,
-    /// The neighbour of least overlap (the first of equal ones) and its support vertex
-    /// (`Feature::Unknown` if none).
-    pub rival: (Feature, u32),
-    /// The second least overlap among the neighbours (m; ∞ if none).
-    pub second_overlap: f64,
+    /// The [`RIVALS`] + 1 neighbours of least overlap that are facets, in increasing overlap
+    /// (of equal ones the first seen first): overlap (m; ∞ where there are fewer), facet and
+    /// its support vertex (`Feature::Unknown` where there are fewer).
+    pub nearest: [(f64, Feature, u32); RIVALS + 1],
     /// Largest rate among the neighbours that are facets (m; see `kept_facet`).
     pub rate: f64,
     /// Least change of rotation (Frobenius norm of ΔR) at which one of the neighbours'
@@ -290,7 +291,7 @@ pub struct Survey {
 
 impl Survey {
     /// Nothing seen.
-    const EMPTY: Survey = Survey { neighbour_overlap: f64::INFINITY, rival: (Feature::Unknown, 0), second_overlap: f64::INFINITY, rate: 0.0, turn: f64::INFINITY };
+    const EMPTY: Survey = Survey { nearest: [(f64::INFINITY, Feature::Unknown, 0); RIVALS + 1], rate: 0.0, turn: f64::INFINITY };
 }
 
 /// One round of the walk: the best facet so far and the survey of the neighbours.
@@ -304,11 +305,10 @@ struct Round {
 impl Round {
     /// A neighbour that is a facet, with its rate.
     fn face(&mut self, candidate: Facet, rate: f64) {
-        let survey = &mut self.survey;
-        if candidate.overlap < survey.neighbour_overlap {
-            (survey.second_overlap, survey.neighbour_overlap, survey.rival) = (survey.neighbour_overlap, candidate.overlap, (candidate.feature, candidate.support));
-        } else {
-            survey.second_overlap = survey.second_overlap.min(candidate.overlap);
+        let nearest = &mut self.survey.nearest;
+        if let Some(k) = nearest.iter().position(|n| candidate.overlap < n.0) {
+            nearest.copy_within(k..RIVALS, k + 1);
+            nearest[k] = (candidate.overlap, candidate.feature, candidate.support);
         }
         self.survey.rate = self.survey.rate.max(rate);
         if candidate.overlap < self.best.overlap {

@@ -17,12 +17,14 @@
 //! neighbours could change its outcome (a neighbour becoming a facet, or F ceasing to be one)
 //! and below the sine of the angle of each edge pair among them (so their axes turn
 //! continuously), and, for a face F, below the turn at which its support vertex could be
-//! overtaken by a neighbour vertex ([`super::shape::ContactShape::support_turn`]). When only
-//! the neighbour of least overlap (the rival) is too close for the test, the margin to the
-//! second is tested instead, with ρ also below the turn at which the rival's support vertex
-//! could be overtaken (an edge pair has none), and the rival evaluated from the vectors kept
-//! for it as for the facet ([`KeptFacet::facet`]). Two faces resting flat on each other are
-//! such a pair of near-tied facets, the face of a and the face of b.
+//! overtaken by a neighbour vertex ([`super::shape::ContactShape::support_turn`]). When the j
+//! neighbours of least overlap (the rivals, j ≤ [`RIVALS`]) are too close for the test, the
+//! margin m_j to the next one is tested instead, with ρ also below the turns at which the
+//! rivals' support vertices could be overtaken (an edge pair has none), and the rivals are
+//! evaluated from the vectors kept for them as for the facet ([`KeptFacet::facet`]): the
+//! facet is the walk's if none has less overlap. Two faces resting flat on each other are
+//! such a cluster of near-tied facets: the face of a, the face of b and the pairs of their
+//! edges.
 //!
 //! The rates (R_a, R_b the bodies' bounding radii about their centroids):
 //! - a face of a, o = offset − min_y n·(R y + t): b's points move by at most R_b ρ + τ, so
@@ -37,7 +39,7 @@
 //!
 //! This certificate is this project's own (kept-face margins as in `shape::AlignedFace`,
 //! applied to the separating-axis facets of Gregorius's walk).
-use super::feature_walk::{edge_pair, edge_test, Edge, Facet, Feature, PairFrame, Survey};
+use super::feature_walk::{edge_pair, edge_test, Edge, Facet, Feature, PairFrame, Survey, RIVALS};
 use crate::math::{Mat3, Vec3};
 
 /// What a facet's overlap is computed from, in each body's frame.
@@ -62,15 +64,14 @@ pub struct KeptFacet {
     /// Relative pose of b in a's frame at the survey.
     rotation: Mat3,
     translation: Vec3,
-    /// m: least neighbour overlap minus the facet's (m; ≤ 0: nothing certified).
-    margin: f64,
-    /// The neighbour of least overlap (the rival, kept as the facet is), the largest ‖ΔR‖ for
-    /// which its kept support vertex is certified, and the second least neighbour overlap
-    /// minus the facet's (m): while that margin certifies the other neighbours and that turn
-    /// the rival's support, only the rival is evaluated against the kept facet.
-    rival: Kept,
-    rival_turn: f64,
-    rival_margin: f64,
+    /// m_j: the (j+1)-th least neighbour overlap minus the facet's (m; m_0 ≤ 0: nothing
+    /// certified). With the j nearest neighbours evaluated, m_j certifies the others.
+    margins: [f64; RIVALS + 1],
+    /// The nearest neighbours (the rivals), kept as the facet is.
+    rivals: [Kept; RIVALS],
+    /// `rival_turns[j]`: the largest ‖ΔR‖ for which the kept support vertices of rivals 0 to j
+    /// are certified.
+    rival_turns: [f64; RIVALS],
     /// K: the largest neighbour rate plus the facet's (m).
     rate: f64,
     /// Largest ‖ΔR‖ certified.
@@ -104,17 +105,8 @@ pub fn edge_rate(radius_b: f64, spread: f64, sine: f64) -> f64 {
 impl Default for KeptFacet {
     /// Nothing kept: never reused.
     fn default() -> Self {
-        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margin: -1.0, rival: Kept::Nothing, rival_turn: 0.0, rival_margin: -1.0, rate: 0.0, turn: 0.0, shift: 0.0 }
+        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margins: [-1.0; RIVALS + 1], rivals: [Kept::Nothing; RIVALS], rival_turns: [0.0; RIVALS], rate: 0.0, turn: 0.0, shift: 0.0 }
     }
-}
-
-/// How a kept facet is certified.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Certified {
-    /// By the margin to every neighbour.
-    Alone,
-    /// By the margin to every neighbour but the rival, which is evaluated.
-    BesideRival,
 }
 
 /// Slack for rounding in the margin test (m).
@@ -137,15 +129,18 @@ impl KeptFacet {
                 (edge_rate(radius_b, test.spread, test.sine), test.turn.min(test.sine))
             }
         };
-        let rival = Kept::of(frame, survey.rival.0, survey.rival.1);
+        let rivals: [Kept; RIVALS] = std::array::from_fn(|j| Kept::of(frame, survey.nearest[j].1, survey.nearest[j].2));
+        let mut least_turn = f64::INFINITY;
         KeptFacet {
             kept,
             rotation,
             translation,
-            margin: (survey.neighbour_overlap - facet.overlap).min(f64::MAX),
-            rival,
-            rival_turn: rival.support_turn(frame),
-            rival_margin: (survey.second_overlap - facet.overlap).min(f64::MAX),
+            margins: survey.nearest.map(|(overlap, ..)| (overlap - facet.overlap).min(f64::MAX)),
+            rivals,
+            rival_turns: rivals.map(|rival| {
+                least_turn = least_turn.min(rival.support_turn(frame));
+                least_turn
+            }),
             rate: survey.rate + rate,
             turn: survey.turn.min(turn).min(MAX_TURN),
             shift: MAX_SHIFT * radius_b,
@@ -154,19 +149,23 @@ impl KeptFacet {
 
     /// The facet at the pose of `frame` if the certificate holds (the walk's facet, overlap and
     /// support, computed by the walk's formulas), `None` otherwise. When the margin to the
-    /// neighbour of least overlap (the rival) no longer certifies, but the margin to the
-    /// others still does, the rival is evaluated from its kept vectors: the facet is the walk's
-    /// if the rival's overlap is not less (the walk moves only to a neighbour of less overlap).
+    /// nearest neighbours no longer certifies them, but the margin to the next one still
+    /// certifies the others, those rivals are evaluated from their kept vectors: the facet is
+    /// the walk's if none has less overlap (the walk moves only to a neighbour of less overlap).
     pub fn facet(&self, frame: &PairFrame) -> Option<Facet> {
+        let rivals = self.certified(frame)?;
         let facet = self.kept.at(frame)?;
-        if self.certified(frame)? == Certified::BesideRival && self.rival.at(frame)?.overlap < facet.overlap {
-            return None;
+        for rival in &self.rivals[..rivals] {
+            if rival.at(frame)?.overlap < facet.overlap {
+                return None;
+            }
         }
         Some(facet)
     }
 
-    /// Which margin certifies the kept facet at the pose of `frame`, if one does.
-    fn certified(&self, frame: &PairFrame) -> Option<Certified> {
+    /// How many rivals must be evaluated for the margin to the next neighbour to certify the
+    /// kept facet at the pose of `frame` (the fewest that do), if any number does.
+    fn certified(&self, frame: &PairFrame) -> Option<usize> {
         let (rotation, translation) = frame.pose();
         let turned = frobenius(rotation - self.rotation);
         let shift = (translation - self.translation).length();
@@ -174,13 +173,7 @@ impl KeptFacet {
             return None;
         }
         let change = self.rate * turned + 2.0 * shift + ROUNDING;
-        if change < self.margin {
-            Some(Certified::Alone)
-        } else if change < self.rival_margin && turned < self.rival_turn {
-            Some(Certified::BesideRival)
-        } else {
-            None
-        }
+        (0..=RIVALS).find(|&j| change < self.margins[j] && (j == 0 || turned < self.rival_turns[j - 1]))
     }
 
     /// The kept facet's [`PairFrame::witness_mid`] from the kept points.
@@ -250,11 +243,81 @@ mod tests {
         ContactShape::new(&random_rock(0.2, seed, &RockParams::default()).unwrap()).unwrap()
     }
 
+    /// What tracking a pair's facet from step to step saw.
+    #[derive(Default)]
+    struct Tracked {
+        /// Steps served by the kept facet, by how many rivals were evaluated (0, 1, more).
+        reused: [usize; 3],
+        /// Steps where a rival overtook the kept facet while it was certified beside it, in
+        /// the facet as kept and in its copy with an inert first rival ([`inert_first_rival`]).
+        overtaken: usize,
+        overtaken_later: usize,
+        /// Steps where the walk's facet changed.
+        changes: usize,
+    }
+
+    /// `kept` with the facet itself put first among its rivals (its overlap is never less than
+    /// its own), the rivals and margins moved one place on (the last dropped): a valid
+    /// certificate in which every rival that can overtake the facet comes after the first.
+    fn inert_first_rival(kept: &KeptFacet) -> KeptFacet {
+        let mut rivals = [kept.kept; RIVALS];
+        rivals[1..].copy_from_slice(&kept.rivals[..RIVALS - 1]);
+        let mut margins = [0.0; RIVALS + 1];
+        margins[1..].copy_from_slice(&kept.margins[..RIVALS]);
+        let mut rival_turns = [f64::INFINITY; RIVALS];
+        rival_turns[1..].copy_from_slice(&kept.rival_turns[..RIVALS - 1]);
+        KeptFacet { rivals, margins, rival_turns, ..*kept }
+    }
+
+    /// Whether `kept`, at the pose of `frame`, is certified beside rivals of which one overtakes
+    /// it, and that rival's place.
+    fn overtaking_rival(kept: &KeptFacet, frame: &PairFrame) -> Option<usize> {
+        let (rivals, facet) = (kept.certified(frame)?, kept.kept.at(frame)?);
+        kept.rivals[..rivals].iter().position(|rival| rival.at(frame).is_none_or(|r| r.overlap < facet.overlap))
+    }
+
+    /// b at `pose(step)` relative to a (rotation, translation), for `steps` steps from a walk
+    /// along `dir`; at every step the kept facet, and its copy with an inert first rival,
+    /// when certified, must be bit for bit the walk's; the facet is kept anew when it is not.
+    fn track_poses(a: &ContactShape, b: &ContactShape, pose: impl Fn(usize) -> (Mat3, Vec3), dir: Vec3, steps: usize) -> Tracked {
+        let (r, t) = pose(0);
+        let (first, _) = PairFrame::new(a, b, r, t).walk(Feature::Unknown, None, dir).unwrap();
+        let (mut feature, mut support, mut axis) = (first.feature, first.support, first.axis);
+        let (mut kept, mut seen) = (KeptFacet::default(), Tracked::default());
+        let mut inert = inert_first_rival(&kept);
+        for step in 1..=steps {
+            let (r, t) = pose(step);
+            let frame = PairFrame::new(a, b, r, t);
+            let (walked, survey) = frame.walk(feature, Some(support), axis).expect("settles");
+            let same = |k: Facet| {
+                assert_eq!((k.feature, k.support), (walked.feature, walked.support), "step {step}");
+                assert_eq!((k.overlap.to_bits(), k.axis.to_array().map(f64::to_bits)), (walked.overlap.to_bits(), walked.axis.to_array().map(f64::to_bits)), "step {step}");
+            };
+            if let Some(k) = inert.facet(&frame) {
+                same(k);
+            }
+            seen.overtaken_later += usize::from(overtaking_rival(&inert, &frame).is_some());
+            match kept.facet(&frame) {
+                Some(k) => {
+                    same(k);
+                    assert_eq!(kept.witness_mid(&frame, &k), frame.witness_mid(&walked), "step {step}");
+                    seen.reused[kept.certified(&frame).expect("certified").min(2)] += 1;
+                }
+                None => {
+                    seen.overtaken += usize::from(overtaking_rival(&kept, &frame).is_some());
+                    kept = KeptFacet::new(&frame, &walked, &survey);
+                    inert = inert_first_rival(&kept);
+                }
+            }
+            seen.changes += usize::from(walked.feature != feature);
+            (feature, support, axis) = (walked.feature, walked.support, walked.axis);
+        }
+        seen
+    }
+
     /// b slides and rolls slowly over a (`shift` m and `turn` rad per step, the overlap
-    /// oscillating around 0.2 mm); at every step the kept facet, when certified, must be bit
-    /// for bit the walk's, and otherwise it is kept anew. Returns (steps reused, steps of those
-    /// certified beside the rival, feature changes).
-    fn track(seed: u64, shift: f64, turn: f64, steps: usize) -> (usize, usize, usize) {
+    /// oscillating around 0.2 mm), see [`track_poses`].
+    fn track(seed: u64, shift: f64, turn: f64, steps: usize) -> Tracked {
         let (a, b) = (rock(seed), rock(seed + 1));
         let dir = Vec3::new(0.2, 0.4, 0.9).normalize();
         let side = Vec3::new(-dir.y, dir.x, 0.0).normalize();
@@ -268,28 +331,42 @@ mod tests {
             let s = step as f64;
             (Mat3::from_quat(Rot3::from_axis_angle(axis_of_turn, turn * s)), dir * (far + 1e-4 * (0.01 * s).sin()) + side * (shift * s))
         };
-        let (r, t) = pose(0);
-        let (first, _) = PairFrame::new(&a, &b, r, t).walk(Feature::Unknown, None, dir).unwrap();
-        let (mut feature, mut support, mut axis) = (first.feature, first.support, first.axis);
-        let (mut kept, mut reused, mut beside, mut changes) = (KeptFacet::default(), 0, 0, 0);
-        for step in 1..=steps {
-            let (r, t) = pose(step);
-            let frame = PairFrame::new(&a, &b, r, t);
-            let (walked, survey) = frame.walk(feature, Some(support), axis).expect("settles");
-            match kept.facet(&frame) {
-                Some(k) => {
-                    assert_eq!((k.feature, k.support), (walked.feature, walked.support), "step {step}");
-                    assert_eq!((k.overlap.to_bits(), k.axis.to_array().map(f64::to_bits)), (walked.overlap.to_bits(), walked.axis.to_array().map(f64::to_bits)), "step {step}");
-                    assert_eq!(kept.witness_mid(&frame, &k), frame.witness_mid(&walked), "step {step}");
-                    reused += 1;
-                    beside += usize::from(kept.certified(&frame) == Some(Certified::BesideRival));
-                }
-                None => kept = KeptFacet::new(&frame, &walked, &survey),
-            }
-            changes += usize::from(walked.feature != feature);
-            (feature, support, axis) = (walked.feature, walked.support, walked.axis);
+        track_poses(&a, &b, pose, dir, steps)
+    }
+
+    /// The centre of face `f` of `shape` (mean of its vertices).
+    fn face_centre(shape: &ContactShape, f: usize) -> Vec3 {
+        shape.face(f).iter().map(|&v| shape.vertices[v]).fold(Vec3::ZERO, |s, p| s + p) / shape.face(f).len() as f64
+    }
+
+    #[test]
+    fn a_face_resting_flat_on_a_face_is_kept_beside_its_near_tied_rivals() {
+        // Face 0 of b lies flat on face 0 of a, 0.2 mm deep, rocking by up to 3e-4 rad and
+        // creeping sideways: the face of a, the face of b and the pairs of their edges are
+        // nearly tied and take turns as the facet of least overlap.
+        let mut seen = Tracked::default();
+        for seed in [5, 15, 25, 35] {
+            let (a, b) = (rock(seed), rock(seed + 1));
+            let (n, c) = (a.face_normals[0], face_centre(&a, 0));
+            let facing = Rot3::from_rotation_arc(b.face_normals[0], -n);
+            let u = n.any_orthonormal_vector();
+            let w = n.cross(u);
+            let cb = face_centre(&b, 0);
+            let pose = |step: usize| {
+                let s = step as f64;
+                let tilt = Rot3::from_axis_angle(u, 1e-3 * (0.01 * s).sin()) * Rot3::from_axis_angle(w, 1e-3 * (0.007 * s).cos());
+                let r = tilt * facing;
+                let depth = 2e-4 + 5e-5 * (0.01 * s).sin();
+                (Mat3::from_quat(r), c - n * depth + u * (1e-7 * s) - r * cb)
+            };
+            let t = track_poses(&a, &b, pose, n, 6000);
+            seen.reused.iter_mut().zip(t.reused).for_each(|(x, y)| *x += y);
+            seen.changes += t.changes;
         }
-        (reused, beside, changes)
+        let [alone, one, more] = seen.reused;
+        println!("flat faces: of 24000 steps {alone} kept alone, {one} beside one rival, {more} beside more; {} facet changes", seen.changes);
+        assert!(seen.changes >= 20, "only {} facet changes: the rocking does not test the rivals", seen.changes);
+        assert!(more > 5000, "only {more} steps were kept beside more than one rival");
     }
 
     #[test]
@@ -343,18 +420,20 @@ mod tests {
 
     #[test]
     fn a_kept_facet_is_the_walks_own_while_certified() {
-        let mut total = (0, 0, 0);
+        let (mut reused, mut changes, mut overtaken, mut overtaken_later) = ([0; 3], 0, 0, 0);
         for seed in [31, 41, 51, 61] {
             // Slow (a resting contact) and faster motion (a rolling one).
             for (shift, turn) in [(2e-7, 2e-6), (3e-6, 3e-5), (1e-6, 3e-4)] {
-                let (reused, beside, changes) = track(seed, shift, turn, 4000);
-                total = (total.0 + reused, total.1 + beside, total.2 + changes);
+                let t = track(seed, shift, turn, 4000);
+                reused.iter_mut().zip(t.reused).for_each(|(x, y)| *x += y);
+                (changes, overtaken, overtaken_later) = (changes + t.changes, overtaken + t.overtaken, overtaken_later + t.overtaken_later);
             }
         }
-        let (reused, beside, changes) = total;
-        println!("kept facets: {reused} of 48000 steps reused, {beside} of them beside the rival, {changes} feature changes");
-        assert!(beside > 500, "only {beside} steps were certified beside the rival");
+        let [alone, one, more] = reused;
+        println!("kept facets: of 48000 steps {alone} kept alone, {one} beside one rival, {more} beside more; a rival overtook the certified facet in {overtaken} (after an inert first rival: {overtaken_later}); {changes} feature changes");
+        assert!(one > 500 && more > 500, "kept beside one rival in {one} steps, beside more in {more}: both must be tested");
+        assert!(overtaken > 0 && overtaken_later > 0, "a rival overtook a certified facet in {overtaken} steps ({overtaken_later} after an inert first one): the rivals' evaluation is not tested");
         assert!(changes >= 20, "only {changes} feature changes: the motion does not test the certificate");
-        assert!(reused > 12000, "only {reused} of 48000 steps reused the kept facet");
+        assert!(alone + one + more > 12000, "only {} of 48000 steps reused the kept facet", alone + one + more);
     }
 }
