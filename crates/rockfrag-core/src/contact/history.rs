@@ -128,12 +128,14 @@ pub struct PairGate {
     /// Whether the narrow phase evaluated the pair this step (if not, it is apart and open, or
     /// frozen with its forces).
     pub evaluated: bool,
+    /// Whether the pair's last evaluation found it touching (it has a contact geometry).
+    pub touching: bool,
 }
 
 impl PairGate {
     /// The gate of `p` with narrow-phase cache `cache`.
     pub fn of(p: &PairState, cache: &PairCache) -> Self {
-        PairGate { ia: p.ia as u32, ib: p.ib as u32, clearance: cache.clearance, evaluated: false }
+        PairGate { ia: p.ia as u32, ib: p.ib as u32, clearance: cache.clearance, evaluated: false, touching: p.geometry.is_some() }
     }
 }
 

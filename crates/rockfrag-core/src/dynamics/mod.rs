@@ -1,5 +1,6 @@
 //! Rigid-body dynamics: body storage (structure of arrays), integrator, walls, time step,
 //! energy bookkeeping, sleeping, and the [`World`] that ties them to the contact layer.
+mod accumulate;
 pub mod body;
 pub mod energy;
 pub mod error;

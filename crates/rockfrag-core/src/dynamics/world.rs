@@ -9,6 +9,7 @@ use super::time_step::{body_bound, TimeStep};
 use super::timings::StepTimings;
 use super::wall::Wall;
 use crate::contact::broad_phase::SweepAndPrune;
+use super::accumulate::HalfSums;
 use crate::contact::history::{Contactee, PairGate, PairList, PairState};
 use crate::contact::narrow_phase::PairCache;
 use crate::contact::plane_contact::NearVertices;
@@ -70,6 +71,8 @@ pub struct World {
     pub(super) wall_pairs: PairList<NearVertices>,
     pub(super) scratch_pairs: PairList<PairCache>,
     pub(super) scratch_wall_pairs: PairList<NearVertices>,
+    /// The second half's sums of the accumulation.
+    pub(super) half_sums: HalfSums,
     pub(super) candidate_keys: Vec<(u64, usize, Contactee, usize)>,
     pub(super) index_pairs: Vec<(usize, usize)>,
     pub(super) inflated: Vec<f64>,
@@ -130,6 +133,7 @@ impl World {
             wall_pairs: PairList::default(),
             scratch_pairs: PairList::default(),
             scratch_wall_pairs: PairList::default(),
+            half_sums: HalfSums::default(),
             candidate_keys: Vec::new(),
             index_pairs: Vec::new(),
             inflated: Vec::new(),

@@ -1,13 +1,12 @@
 //! The force pass of a step: narrow phase over the candidate pairs (parallel), contact laws
-//! (parallel), then accumulation onto the bodies in pair order (serial, so the sums are the
-//! same on any number of threads). Pairs whose two sides are asleep or fixed are frozen: not
+//! (parallel), then accumulation onto the bodies (`super::accumulate`: two fixed halves of
+//! the pairs on two threads, the same sums on any number of threads). Pairs whose two sides are asleep or fixed are frozen: not
 //! recomputed, their forces kept. A body pair whose gate (`contact::history::PairGate`) shows a
 //! clearance larger than the bodies' reach over the step is apart and open: the three passes
 //! read only its gate.
 use super::body::Bodies;
 use super::error::EngineError;
 use super::parallel::{each_light_mut, each_mut, each_mut2, each_mut3};
-use super::sleep::UNBALANCED_WAKE;
 use super::world::{EnergyPartition, World};
 use crate::contact::history::{Contactee, PairGate, PairState};
 use crate::contact::narrow_phase::{NarrowPhase, PairCache, Placed};
@@ -63,6 +62,7 @@ fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, gat
         narrow.polyhedra(placed(b, p.ia), placed(b, p.ib), cache)
     };
     gate.clearance = cache.clearance;
+    gate.touching = p.geometry.is_some();
 }
 
 fn point_velocity(b: &Bodies, i: usize, point: Vec3) -> Vec3 {
@@ -192,62 +192,5 @@ impl World {
         let t2 = Instant::now();
         self.check_state()?;
         Ok(((t1 - t0).as_secs_f64(), (t2 - t1).as_secs_f64()))
-    }
-
-    /// Sum pair forces onto bodies in pair order; dissipation, loading energies, waking.
-    fn accumulate(&mut self) {
-        let b = &mut self.bodies;
-        b.forces.iter_mut().for_each(|f| *f = Vec3::ZERO);
-        b.torques.iter_mut().for_each(|t| *t = Vec3::ZERO);
-        b.loading_energies.iter_mut().for_each(|e| *e = 0.0);
-        b.peak_contacts.iter_mut().for_each(|p| *p = None);
-        let wake_speed = self.sleep.wake_speed;
-        let touching = self.pairs.states.iter().zip(&self.gates).filter(|(_, gate)| gate.clearance <= 0.0).map(|(p, _)| p);
-        for p in touching.chain(&self.wall_pairs.states) {
-            let Some(g) = p.geometry else { continue };
-            let (ia, ib) = (p.ia, p.ib);
-            let is_body = matches!(p.b, Contactee::Body(_));
-            if b.moves(ia) || is_body && b.moves(ib) {
-                self.dissipated_normal += p.dissipated_normal;
-                self.dissipated_friction += p.dissipated_friction;
-                self.dissipated_numerical += p.dissipated_damping;
-            }
-            if b.newborn[ia] || is_body && b.newborn[ib] {
-                self.restructured -= p.adopted;
-            }
-            b.forces[ia] += p.force_a;
-            b.torques[ia] += p.torque_a;
-            add_loading(b, ia, g.point, p.share_a * p.loading_work);
-            if is_body {
-                b.forces[ib] -= p.force_a;
-                b.torques[ib] += p.torque_b;
-                add_loading(b, ib, g.point, p.share_b * p.loading_work);
-                for (mover, sleeper) in [(ia, ib), (ib, ia)] {
-                    if b.asleep[sleeper] && b.moves(mover) && (b.velocities[mover].length() > wake_speed || b.angular_velocities[mover].length() * b.radii[mover] > wake_speed) {
-                        b.wake(sleeper);
-                    }
-                }
-            }
-        }
-        // A sleeper whose support went away (a contact opened under it) or that is pushed
-        // off balance wakes: see `sleep::UNBALANCED_WAKE`.
-        let g = self.gravity.length();
-        for i in 0..b.len() {
-            if b.asleep[i] {
-                let weight = b.masses[i] * g;
-                let unbalanced = (b.forces[i] + b.masses[i] * self.gravity).length() > UNBALANCED_WAKE * weight
-                    || b.torques[i].length() > UNBALANCED_WAKE * weight * b.radii[i];
-                if unbalanced {
-                    b.wake(i);
-                }
-            }
-        }
-    }
-}
-
-fn add_loading(b: &mut Bodies, i: usize, point: Vec3, work: f64) {
-    b.loading_energies[i] += work;
-    if b.peak_contacts[i].is_none_or(|(_, w)| work > w) {
-        b.peak_contacts[i] = Some((point, work));
     }
 }

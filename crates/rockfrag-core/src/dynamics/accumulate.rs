@@ -1,0 +1,169 @@
+//! Accumulation of the pair forces onto the bodies, on two threads with the same sums on any
+//! number of threads: the pair list is cut into two fixed halves (the first half of the body
+//! pairs; the second half and the wall pairs), each summed in pair order, the first into the
+//! bodies' arrays and the second into arrays of its own, which are then added to the first
+//! (a body's force is the first half's sum plus the second's, however many threads there
+//! are). Each half reads its pairs in order, as a serial loop would. The pairs' energy terms
+//! are booked for pairs evaluated this step (one body moving before any waking), per half,
+//! and added in half order; waking by a fast neighbour then runs over the touching pairs in
+//! pair order, reading only their gates (`PairGate::touching`).
+use super::body::Bodies;
+use super::sleep::UNBALANCED_WAKE;
+use super::world::World;
+use crate::contact::history::{Contactee, PairGate, PairState};
+use crate::math::Vec3;
+
+/// Per-body sums of one half of the pairs.
+#[derive(Clone, Debug, Default)]
+pub(super) struct HalfSums {
+    forces: Vec<Vec3>,
+    torques: Vec<Vec3>,
+    loading: Vec<f64>,
+    peaks: Vec<Option<(Vec3, f64)>>,
+}
+
+/// Where one half's sums go: the bodies' own arrays or a [`HalfSums`].
+struct Sums<'a> {
+    forces: &'a mut [Vec3],
+    torques: &'a mut [Vec3],
+    loading: &'a mut [f64],
+    peaks: &'a mut [Option<(Vec3, f64)>],
+}
+
+impl Sums<'_> {
+    /// Zero every sum.
+    fn clear(&mut self) {
+        self.forces.fill(Vec3::ZERO);
+        self.torques.fill(Vec3::ZERO);
+        self.loading.fill(0.0);
+        self.peaks.fill(None);
+    }
+
+    /// Add loading work `work` delivered to body i at `point`.
+    fn load(&mut self, i: usize, point: Vec3, work: f64) {
+        self.loading[i] += work;
+        if self.peaks[i].is_none_or(|(_, w)| work > w) {
+            self.peaks[i] = Some((point, work));
+        }
+    }
+}
+
+/// The energy terms of the pairs of one half: hysteresis, friction and contact-damping
+/// dissipation, and the spring energy adopted by pairs with a newborn body.
+#[derive(Clone, Copy, Debug, Default)]
+struct Booked {
+    normal: f64,
+    friction: f64,
+    damping: f64,
+    adopted: f64,
+}
+
+/// Which bodies move and which are newborn.
+struct Flags<'a> {
+    fixed: &'a [bool],
+    asleep: &'a [bool],
+    newborn: &'a [bool],
+}
+
+impl Flags<'_> {
+    fn moves(&self, i: usize) -> bool {
+        !self.fixed[i] && !self.asleep[i]
+    }
+}
+
+/// Sum the touching pairs among `pairs` (those that have a geometry) into `sums`, in order.
+fn sum_pairs<'p>(pairs: impl Iterator<Item = &'p PairState>, flags: &Flags, sums: &mut Sums) -> Booked {
+    let mut booked = Booked::default();
+    for p in pairs {
+        let Some(g) = p.geometry else { continue };
+        let (ia, ib) = (p.ia, p.ib);
+        let is_body = matches!(p.b, Contactee::Body(_));
+        if flags.moves(ia) || is_body && flags.moves(ib) {
+            booked.normal += p.dissipated_normal;
+            booked.friction += p.dissipated_friction;
+            booked.damping += p.dissipated_damping;
+        }
+        if flags.newborn[ia] || is_body && flags.newborn[ib] {
+            booked.adopted += p.adopted;
+        }
+        sums.forces[ia] += p.force_a;
+        sums.torques[ia] += p.torque_a;
+        sums.load(ia, g.point, p.share_a * p.loading_work);
+        if is_body {
+            sums.forces[ib] -= p.force_a;
+            sums.torques[ib] += p.torque_b;
+            sums.load(ib, g.point, p.share_b * p.loading_work);
+        }
+    }
+    booked
+}
+
+/// The touching body pairs of `pairs[range]` (by their gates).
+fn touching<'p>(pairs: &'p [PairState], gates: &'p [PairGate], range: std::ops::Range<usize>) -> impl Iterator<Item = &'p PairState> {
+    pairs[range.clone()].iter().zip(&gates[range]).filter(|(_, gate)| gate.clearance <= 0.0).map(|(p, _)| p)
+}
+
+impl World {
+    /// Sum pair forces onto bodies (see the module doc); dissipation, loading energies, waking.
+    pub(super) fn accumulate(&mut self) {
+        let n = self.bodies.len();
+        let half = &mut self.half_sums;
+        half.forces.resize(n, Vec3::ZERO);
+        half.torques.resize(n, Vec3::ZERO);
+        half.loading.resize(n, 0.0);
+        half.peaks.resize(n, None);
+        let Bodies { forces, torques, loading_energies, peak_contacts, fixed, asleep, newborn, .. } = &mut self.bodies;
+        let flags = Flags { fixed, asleep, newborn };
+        let mut first = Sums { forces, torques, loading: loading_energies, peaks: peak_contacts };
+        let mut second = Sums { forces: &mut half.forces, torques: &mut half.torques, loading: &mut half.loading, peaks: &mut half.peaks };
+        let (pairs, gates, wall_pairs) = (&self.pairs.states, &self.gates, &self.wall_pairs.states);
+        let mid = pairs.len() / 2;
+        let (booked_first, booked_second) = rayon::join(
+            || {
+                first.clear();
+                sum_pairs(touching(pairs, gates, 0..mid), &flags, &mut first)
+            },
+            || {
+                second.clear();
+                sum_pairs(touching(pairs, gates, mid..pairs.len()).chain(wall_pairs), &flags, &mut second)
+            },
+        );
+        for i in 0..n {
+            first.forces[i] += second.forces[i];
+            first.torques[i] += second.torques[i];
+            first.loading[i] += second.loading[i];
+            if let Some((point, work)) = second.peaks[i].filter(|&(_, w)| first.peaks[i].is_none_or(|(_, v)| w > v)) {
+                first.peaks[i] = Some((point, work));
+            }
+        }
+        for booked in [booked_first, booked_second] {
+            self.dissipated_normal += booked.normal;
+            self.dissipated_friction += booked.friction;
+            self.dissipated_numerical += booked.damping;
+            self.restructured -= booked.adopted;
+        }
+        let b = &mut self.bodies;
+        let wake_speed = self.sleep.wake_speed;
+        for gate in self.gates.iter().filter(|gate| gate.touching) {
+            let (ia, ib) = (gate.ia as usize, gate.ib as usize);
+            for (mover, sleeper) in [(ia, ib), (ib, ia)] {
+                if b.asleep[sleeper] && b.moves(mover) && (b.velocities[mover].length() > wake_speed || b.angular_velocities[mover].length() * b.radii[mover] > wake_speed) {
+                    b.wake(sleeper);
+                }
+            }
+        }
+        // A sleeper whose support went away (a contact opened under it) or that is pushed
+        // off balance wakes: see `sleep::UNBALANCED_WAKE`.
+        let g = self.gravity.length();
+        for i in 0..b.len() {
+            if b.asleep[i] {
+                let weight = b.masses[i] * g;
+                let unbalanced = (b.forces[i] + b.masses[i] * self.gravity).length() > UNBALANCED_WAKE * weight
+                    || b.torques[i].length() > UNBALANCED_WAKE * weight * b.radii[i];
+                if unbalanced {
+                    b.wake(i);
+                }
+            }
+        }
+    }
+}
