@@ -45,3 +45,18 @@ fn bad_inputs_name_the_parameter() {
     assert!(err.contains("dt = -1"), "{err}");
     assert!(w.remove_body(42).unwrap_err().to_string().contains("42"));
 }
+
+#[test]
+fn an_exploding_body_stops_the_run_with_its_speed() {
+    // 9000 m/s passes the check (limit 1e4 m/s); 2e4 m/s fails it at the next step, naming the
+    // quantity, the body and its value, and the run keeps its state for the caller.
+    let mut w = awake_world(Vec3::ZERO);
+    let m = w.add_material(material(0.38, 0.59, 1.0)).unwrap();
+    let slow = w.add_body(body(cuboid(0.2, 0.2, 0.2), m, Vec3::ZERO, Vec3::new(9000.0, 0.0, 0.0))).unwrap();
+    w.step_once().unwrap();
+    let fast = w.add_body(body(cuboid(0.2, 0.2, 0.2), m, Vec3::new(0.0, 5.0, 0.0), Vec3::new(0.0, 0.0, -2e4))).unwrap();
+    let err = w.step_once().unwrap_err();
+    println!("{err}");
+    assert!(matches!(err, EngineError::Unstable { quantity: "speed", body, value, .. } if body == fast && (value - 2e4).abs() < 1e-9), "{err:?}");
+    assert_ne!(slow, fast);
+}

@@ -10,7 +10,7 @@
 //! ```
 //! Tangential displacements use the mid-step velocities, which are exactly those of the drift.
 use super::error::EngineError;
-use super::parallel::{self, each_light_mut, each_light_mut2, each_mut, each_mut2};
+use super::parallel::{self, each_light_mut2, each_mut2, each_mut3};
 use super::rotation::{angular_velocity, free_rotor_step};
 use super::world::World;
 use crate::contact::history::Contactee;
@@ -92,17 +92,12 @@ impl World {
                 }
             }
         });
-        let torques = &b.torques;
-        each_light_mut(&mut b.angular_momenta, |i, l| {
+        let (torques, q, inertia) = (&b.torques, &b.orientations, &b.inertias);
+        // L, then ω from L and the rotated inertia: tens of flops a body, the costly grain.
+        each_mut2(&mut b.angular_momenta, &mut b.angular_velocities, |i, l, w| {
             if moves(i) {
                 *l = (*l + torques[i] * h) * damp;
-            }
-        });
-        let (q, l, inertia) = (&b.orientations, &b.angular_momenta, &b.inertias);
-        // ω from L and the rotated inertia: tens of flops a body, the costly grain.
-        each_mut(&mut b.angular_velocities, |i, w| {
-            if moves(i) {
-                *w = angular_velocity(q[i], l[i], inertia[i]);
+                *w = angular_velocity(q[i], *l, inertia[i]);
             }
         });
         if c > 0.0 {
@@ -117,18 +112,15 @@ impl World {
         let b = &mut self.bodies;
         let (fixed, asleep) = (&b.fixed, &b.asleep);
         let moves = |i: usize| !fixed[i] && !asleep[i];
-        let v = &b.velocities;
-        each_light_mut(&mut b.positions, |i, x| {
+        let (v, l, inertia) = (&b.velocities, &b.angular_momenta, &b.inertias);
+        // The position, the free-rotor step (sines and cosines) and ω: the costly grain.
+        each_mut3(&mut b.positions, &mut b.orientations, &mut b.angular_velocities, |i, x, q, w| {
             if moves(i) {
                 *x += v[i] * h;
-            }
-        });
-        let (l, inertia) = (&b.angular_momenta, &b.inertias);
-        // The free-rotor step (sines and cosines) and ω: the costly grain.
-        each_mut2(&mut b.orientations, &mut b.angular_velocities, |i, q, w| {
-            if moves(i) && l[i] != Vec3::ZERO {
-                free_rotor_step(q, l[i], inertia[i], h);
-                *w = angular_velocity(*q, l[i], inertia[i]);
+                if l[i] != Vec3::ZERO {
+                    free_rotor_step(q, l[i], inertia[i], h);
+                    *w = angular_velocity(*q, l[i], inertia[i]);
+                }
             }
         });
     }
@@ -200,7 +192,10 @@ impl World {
     /// Error if a moving body's state is not finite or explodes.
     pub(super) fn check_state(&self) -> Result<(), EngineError> {
         let b = &self.bodies;
-        for i in (0..b.len()).filter(|&i| b.moves(i)) {
+        // A body passes when its squared lengths are finite and its speed at most the limit;
+        // the lengths are taken only for the others (no square roots for passing bodies).
+        let sound = |i: usize| [b.positions[i], b.forces[i], b.torques[i]].iter().all(|x| x.length_squared().is_finite()) && b.velocities[i].length_squared() <= EXPLOSION_SPEED * EXPLOSION_SPEED;
+        for i in (0..b.len()).filter(|&i| b.moves(i) && !sound(i)) {
             let checks = [("position", b.positions[i].length()), ("contact force", b.forces[i].length()), ("torque", b.torques[i].length()), ("speed", b.velocities[i].length())];
             for (quantity, value) in checks {
                 if !value.is_finite() || (quantity == "speed" && value > EXPLOSION_SPEED) {
