@@ -92,14 +92,17 @@ fn pair_frame<'s>(a: &Placed<'s>, b: &Placed<'s>) -> PairFrame<'s> {
 pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option<ContactGeometry> {
     if cache.feature != Feature::Unknown {
         let frame = pair_frame(&a, &b);
-        let found = match cache.kept.facet(&frame) {
-            Some(facet) => Some((facet, cache.kept)),
-            None => frame.walk(cache.feature, Some(cache.support), a.orientation.inverse() * cache.axis).map(|(facet, survey)| (facet, KeptFacet::new(&frame, &facet, &survey))),
-        };
         // A facet that separates proves the pair apart; one that does not, for a pair that was
         // apart, is only a local minimum: the new contact is found as below.
-        if let Some((facet, kept)) = found.filter(|(facet, _)| cache.touching || facet.overlap < 0.0) {
-            return facet_contact(a, b, &frame, facet, kept, cache);
+        let holds = |facet: &Facet| cache.touching || facet.overlap < 0.0;
+        if let Some(facet) = cache.kept.facet(&frame) {
+            if holds(&facet) {
+                return facet_contact(a, b, &frame, facet, None, cache);
+            }
+        } else if let Some((facet, survey)) = frame.walk(cache.feature, Some(cache.support), a.orientation.inverse() * cache.axis) {
+            if holds(&facet) {
+                return facet_contact(a, b, &frame, facet, Some(&KeptFacet::new(&frame, &facet, &survey)), cache);
+            }
         }
     }
     if cache.axis != Vec3::ZERO && !cache.touching && cache.feature == Feature::Unknown {
@@ -128,7 +131,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
             }
             let frame = pair_frame(&a, &b);
             match frame.walk(Feature::Unknown, None, n1) {
-                Some((facet, survey)) if (facet.overlap - overlap).abs() <= EPA_AGREEMENT => facet_contact(a, b, &frame, facet, KeptFacet::new(&frame, &facet, &survey), cache),
+                Some((facet, survey)) if (facet.overlap - overlap).abs() <= EPA_AGREEMENT => facet_contact(a, b, &frame, facet, Some(&KeptFacet::new(&frame, &facet, &survey)), cache),
                 _ => {
                     let witness_mid = pose_a * ((p1 + p2) * 0.5);
                     let point = clipped_centre(a, b, normal, None, &mut cache.aligned, &mut cache.faces).unwrap_or(witness_mid);
@@ -142,7 +145,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
             // then the pair is tested by its kept facet while it stays near.
             let frame = pair_frame(&a, &b);
             if let Some((facet, survey)) = frame.walk(Feature::Unknown, None, dir).filter(|(facet, _)| facet.overlap < 0.0) {
-                return facet_contact(a, b, &frame, facet, KeptFacet::new(&frame, &facet, &survey), cache);
+                return facet_contact(a, b, &frame, facet, Some(&KeptFacet::new(&frame, &facet, &survey)), cache);
             }
             let axis = a.orientation * dir;
             let (gap, flipped) = (gap_along(a, b, axis), gap_along(a, b, -axis));
@@ -153,24 +156,28 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache) -> Option
     }
 }
 
-/// The contact given by a facet of the feature walk (in `frame`, kept as `kept`), and the cache
-/// for the next step: apart (clearance −overlap; the facet kept to test the pair next) or
-/// touching at this facet.
-fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: KeptFacet, cache: &mut PairCache) -> Option<ContactGeometry> {
+/// The contact given by a facet of the feature walk (in `frame`, kept as `kept`, or `None`
+/// when it is the cache's kept facet: a kept facet is over a kilobyte, not copied per step),
+/// and the cache for the next step: apart (clearance −overlap; the facet kept to test the pair
+/// next) or touching at this facet.
+fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: Option<&KeptFacet>, cache: &mut PairCache) -> Option<ContactGeometry> {
     let normal = a.orientation * facet.axis;
     cache.axis = normal;
+    if let Some(kept) = kept {
+        cache.kept = *kept;
+    }
     if facet.overlap <= 0.0 {
         // Apart by −overlap along the facet's axis, which is kept for the next test.
-        (cache.touching, cache.feature, cache.support, cache.clearance, cache.kept) = (false, facet.feature, facet.support, -facet.overlap, kept);
+        (cache.touching, cache.feature, cache.support, cache.clearance) = (false, facet.feature, facet.support, -facet.overlap);
         return None;
     }
-    (cache.touching, cache.feature, cache.support, cache.clearance, cache.kept) = (true, facet.feature, facet.support, 0.0, kept);
+    (cache.touching, cache.feature, cache.support, cache.clearance) = (true, facet.feature, facet.support, 0.0);
     let face = match facet.feature {
         Feature::FaceA(f) => Some((true, f as usize)),
         Feature::FaceB(g) => Some((false, g as usize)),
         _ => None,
     };
-    let point = clipped_centre(a, b, normal, face, &mut cache.aligned, &mut cache.faces).unwrap_or_else(|| a.to_world(kept.witness_mid(frame, &facet)));
+    let point = clipped_centre(a, b, normal, face, &mut cache.aligned, &mut cache.faces).unwrap_or_else(|| a.to_world(cache.kept.witness_mid(frame, &facet)));
     Some(ContactGeometry { normal, overlap: facet.overlap, point, force_factor: 1.0 })
 }
 
