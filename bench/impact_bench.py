@@ -25,11 +25,15 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
-#: Deposition of the bench bed, looser than the defaults to keep the first run short (the
-#: bench times the impact, not the deposition): at rest meaning KE < 1e-5 of the potential
-#: energy scale and surface speeds below 2 cm/s, the undamped hold allowing 5e-3 d of creep
-#: in 0.1 s.
-BED_SETTINGS = {"kinetic_tolerance": 1e-5, "max_speed": 0.02, "hold_displacement": 5e-3}
+#: Deposition of the bench bed, looser than the defaults (the bench times the impact, not the
+#: deposition): at rest meaning KE < 1e-3 of the potential energy scale and surface speeds below
+#: 1 m/s, no undamped hold. Every figure of bench/RESULTS.md since 2026-12-15 is on this bed
+#: (2000 rocks: 3.799 m high, packing fraction 0.580, deposited in 1108 s on 2 threads). With
+#: the stricter {"kinetic_tolerance": 1e-5, "max_speed": 0.02, "hold_displacement": 5e-3} the
+#: 2000-rock bed does not come to rest: after the pour its settle stage (f_s = 1e-3) kept
+#: KE/PE ≈ 5e-7 but a few rocks at 0.04-0.12 m/s for the 20 s of `max_stage_time`, and the
+#: deposition stopped with that error after 24.8 min (7e083e1, 2 threads).
+BED_SETTINGS = {"kinetic_tolerance": 1e-3, "max_speed": 1.0, "hold_time": 0.0}
 
 
 def _parse(argv):
