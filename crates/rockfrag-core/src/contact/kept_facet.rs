@@ -115,17 +115,17 @@ const ROUNDING: f64 = 1e-12;
 impl KeptFacet {
     /// Keep `facet`, where a walk in `frame` settled with `survey` of its neighbours.
     pub fn new(frame: &PairFrame, facet: &Facet, survey: &Survey) -> KeptFacet {
-        let (a, b) = frame.shapes();
+        let (_, b) = frame.shapes();
         let (rotation, translation) = frame.pose();
         let radius_b = b.bounding_radius;
         let kept = Kept::of(frame, facet.feature, facet.support);
         // The facet's own rate and largest turn.
-        let (rate, turn) = match facet.feature {
-            Feature::Unknown => (0.0, 0.0),
-            Feature::FaceA(_) => (face_a_rate(radius_b), kept.support_turn(frame)),
-            Feature::FaceB(_) => (face_b_rate((a.vertices[facet.support as usize] - translation).length(), radius_b), kept.support_turn(frame)),
-            Feature::Edges(ea, eb) => {
-                let test = edge_test(&Edge::of(&a.edges[ea as usize], ea), &frame.placed(Edge::of(&b.edges[eb as usize], eb)));
+        let (rate, turn) = match kept {
+            Kept::Nothing => (0.0, 0.0),
+            Kept::FaceA { .. } => (face_a_rate(radius_b), kept.support_turn(frame)),
+            Kept::FaceB { point, .. } => (face_b_rate((point - translation).length(), radius_b), kept.support_turn(frame)),
+            Kept::Edges { a: edge_a, b: edge_b, .. } => {
+                let test = edge_test(&edge_a, &frame.placed(edge_b));
                 (edge_rate(radius_b, test.spread, test.sine), test.turn.min(test.sine))
             }
         };

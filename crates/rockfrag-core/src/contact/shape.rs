@@ -149,10 +149,8 @@ impl ContactShape {
             .zip(&topology.edge_vertices)
             .map(|(&faces, &ends)| {
                 let normals = faces.map(|f| face_normals[f as usize]);
-                {
-                    let direction = normals[0].cross(normals[1]);
-                    EdgeRecord { normals, direction, inverse_length: 1.0 / direction.length(), point: vertices[ends[0] as usize], faces, ends }
-                }
+                let direction = normals[0].cross(normals[1]);
+                EdgeRecord { normals, direction, inverse_length: 1.0 / direction.length(), point: vertices[ends[0] as usize], faces, ends }
             })
             .collect();
         Some(ContactShape {

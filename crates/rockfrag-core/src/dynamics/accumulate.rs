@@ -100,7 +100,7 @@ fn sum_pairs<'p>(pairs: impl Iterator<Item = &'p PairState>, flags: &Flags, sums
 
 /// The touching body pairs of `pairs[range]` (by their gates).
 fn touching<'p>(pairs: &'p [PairState], gates: &'p [PairGate], range: std::ops::Range<usize>) -> impl Iterator<Item = &'p PairState> {
-    pairs[range.clone()].iter().zip(&gates[range]).filter(|(_, gate)| gate.clearance <= 0.0).map(|(p, _)| p)
+    pairs[range.clone()].iter().zip(&gates[range]).filter(|(_, gate)| gate.touching).map(|(p, _)| p)
 }
 
 impl World {

@@ -2,8 +2,8 @@
 //! thread hand-off costs more than it saves. Each item is computed the same way on any number
 //! of threads, so results are bit-identical for 1 or N threads.
 //!
-//! Two grains: `each_mut`/`each_mut2`/`each_mut3` for costly items (contact pairs, a narrow phase or a
-//! contact law each, a body's rotation step), `each_light_mut`/`each_light_mut2` for the
+//! Two grains: `each_mut`/`each_mut2`/`each_mut3` for costly items (contact pairs, a narrow
+//! phase or a contact law each, a body's rotation step), `each_light_mut`/`each_light_mut2` for the
 //! few-nanosecond body updates of the integrator, where a fork-join (a few µs) only pays on
 //! thousands of bodies (measured on 500 rocks: the integration took 70 µs per step on 1 thread
 //! and 98 µs on 2 with the pairs' grain for every loop).

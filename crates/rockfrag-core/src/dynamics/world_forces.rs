@@ -1,7 +1,7 @@
 //! The force pass of a step: narrow phase over the candidate pairs (parallel), contact laws
 //! (parallel), then accumulation onto the bodies (`super::accumulate`: two fixed halves of
-//! the pairs on two threads, the same sums on any number of threads). Pairs whose two sides are asleep or fixed are frozen: not
-//! recomputed, their forces kept. A body pair whose gate (`contact::history::PairGate`) shows a
+//! the pairs on two threads, the same sums on any number of threads). Pairs whose two sides
+//! are asleep or fixed are frozen: not recomputed, their forces kept. A body pair whose gate (`contact::history::PairGate`) shows a
 //! clearance larger than the bodies' reach over the step is apart and open: the three passes
 //! read only its gate.
 use super::body::Bodies;
