@@ -25,15 +25,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
-#: Deposition of the bench bed, looser than the defaults (the bench times the impact, not the
-#: deposition): at rest meaning KE < 1e-3 of the potential energy scale and surface speeds below
-#: 1 m/s, no undamped hold. Every figure of bench/RESULTS.md since 2026-12-15 is on this bed
-#: (2000 rocks: 3.799 m high, packing fraction 0.580, deposited in 1108 s on 2 threads). With
-#: the stricter {"kinetic_tolerance": 1e-5, "max_speed": 0.02, "hold_displacement": 5e-3} the
-#: 2000-rock bed does not come to rest: after the pour its settle stage (f_s = 1e-3) kept
-#: KE/PE ≈ 5e-7 but a few rocks at 0.04-0.12 m/s for the 20 s of `max_stage_time`, and the
-#: deposition stopped with that error after 24.8 min (7e083e1, 2 threads).
-BED_SETTINGS = {"kinetic_tolerance": 1e-3, "max_speed": 1.0, "hold_time": 0.0}
+# Deposition of the bench bed: the defaults of `rockfrag.deposit_bed` (at rest meaning KE below
+# 1e-6 of the potential energy scale and every rock's surface drifting below 5 mm/s over 0.05 s,
+# then the undamped hold). On 2 threads the 2000-rock bed takes about 10 min (583 s: pour 144 s,
+# settle 84 s, stiffening 16 s, relax 321 s, holds 13 s; 2026-12-17), 3.849 m high, packing
+# fraction 0.569; its three holds missed by a hair (a top rock moved 5.35e-3 d in 0.1 s, the limit
+# is 5e-3 d), so it comes with a warning. Figures of bench/RESULTS.md before 2026-12-17 evening
+# are on an older bed deposited with loose settings (KE/PE <= 1e-3, vmax <= 1 m/s, no hold).
+
 
 
 def _parse(argv):
@@ -48,7 +47,7 @@ def _parse(argv):
                    "(default: the engine's sleeping of bodies at rest is on)")
     p.add_argument("--cache-dir", default=str(ROOT / ".cache" / "beds"), help="settled bed cache")
     p.add_argument("--bed-settings", type=json.loads, default={},
-                   help="JSON object of deposition settings replacing those of BED_SETTINGS "
+                   help="JSON object of deposition settings replacing the defaults of rockfrag.deposit_bed "
                         "(e.g. '{\"max_speed\": 0.1}'); a bad key or value is named in the error")
     args = p.parse_args(argv)
     if not isinstance(args.bed_settings, dict):
@@ -63,7 +62,8 @@ def _parse(argv):
 def _deposit_progress(state: dict) -> None:
     if state["steps"] % 5000 == 0:
         print(f"  deposit {state['stage']:8s} f_s={state['stiffness_scale']:.0e} t={state['time']:7.3f} s "
-              f"steps={state['steps']:7d} KE/PE={state['kinetic_ratio']:.2e} vmax={state['max_speed']:.2e} m/s",
+              f"steps={state['steps']:7d} KE/PE={state['kinetic_ratio']:.2e} vmax={state['max_speed']:.2e} "
+              f"drift={state['drift_speed']:.2e} m/s asleep={state['asleep']} fixed={state['fixed']}",
               file=sys.stderr, flush=True)
 
 
@@ -85,7 +85,7 @@ def main(argv=None) -> int:
     ore = rockfrag.Material.ore().replace(stiffness_scale=args.stiffness_scale)
     t0 = time.perf_counter()
     bed = rockfrag.deposit_bed(args.bed_count, 0.2, 2.0, 2.0, ore, args.seed, cache_dir=args.cache_dir,
-                               settings={**BED_SETTINGS, **args.bed_settings}, progress=_deposit_progress)
+                               settings=args.bed_settings, progress=_deposit_progress)
     bed_s = time.perf_counter() - t0
     sim = rockfrag.Simulation(dt=args.dt)
     sim.sleep = not args.no_sleep

@@ -32,9 +32,9 @@ def test_a_small_bed_settles_inside_its_box(bed_and_reports):
     assert names[poured:poured + 3] == ["settle", "stiffen", "relax"] and names[-1] == "hold"
     assert bed.stages[-1]["stiffness_scale"] == 0.01 and bed.stages[poured]["stiffness_scale"] == 1e-3
     assert bed.stages[-1]["displacement"] <= rockfrag.bed.DEPOSIT_DEFAULTS["hold_displacement"] * 0.2
-    assert all(s["kinetic_ratio"] <= 1e-6 and s["max_speed"] <= 5e-3 for s in bed.stages
+    assert all(s["kinetic_ratio"] <= 1e-6 and s["drift_speed"] <= 5e-3 for s in bed.stages
                if s["stage"] in ("settle", "relax"))
-    assert reports and {"stage", "time", "steps", "kinetic_ratio", "max_speed"} <= set(reports[-1])
+    assert reports and {"stage", "time", "steps", "kinetic_ratio", "max_speed", "drift_speed"} <= set(reports[-1])
 
 
 def _rotation(q):

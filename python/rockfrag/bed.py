@@ -168,13 +168,14 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
         Rock shape parameters (spec §2; the keys of ``rockfrag_core::geometry::RockParams``).
     settings : dict, optional
         Deposition settings (keys of ``DepositSettings``: soft_stiffness_scale, wave_layers,
-        wave_settle_time, stiffen_time, damping, contact_damping, stiffen_damping, time_step_safety,
-        kinetic_tolerance, max_speed, clearance, hold_time, hold_displacement, check_every,
+        wave_settle_time, freeze_depth, stiffen_time, damping, contact_damping, stiffen_damping, time_step_safety,
+        kinetic_tolerance, max_speed, rest_window, clearance, hold_time, hold_displacement, check_every,
         max_stage_time).
     cache_dir : path, optional
         Keep the settled bed in ``cache_dir/bed-<key>.npz`` and reuse it when it exists.
     progress : callable, optional
-        Called with a dict (stage, stiffness_scale, time, steps, kinetic_ratio, max_speed, rocks, asleep)
+        Called with a dict (stage, stiffness_scale, time, steps, kinetic_ratio, max_speed, drift_speed,
+        rocks, asleep, fixed)
         every ``check_every`` steps; raising in it aborts the deposition.
 
     Returns

@@ -4,7 +4,7 @@
 //! `cargo run --release -p rockfrag-core --example deposit_bench -- [rocks] [box side m] [f_s] [threads] [setting=value ...]`
 //!
 //! Defaults 300, 2.0, 1e-3, 1: the bed of `tests/scenario_bed.rs`, about 3 min. The impact
-//! benchmark's bed is `2000 2.0 0.1`, which does not yet settle in usable time. Ore rocks of
+//! benchmark's bed is `2000 2.0 0.1`, about 10 min on 2 threads. Ore rocks of
 //! d = 0.2 m, steel walls, seed 1, `DepositSettings` defaults unless overridden (e.g.
 //! `damping=5 wave_layers=6`; `seed=N` changes the seed). The last line is one JSON object.
 use rockfrag_core::geometry::RockParams;
@@ -27,8 +27,10 @@ fn main() {
             "stiffen_time" => settings.stiffen_time = v,
             "wave_layers" => settings.wave_layers = v as usize,
             "wave_settle_time" => settings.wave_settle_time = v,
+            "freeze_depth" => settings.freeze_depth = v,
             "kinetic_tolerance" => settings.kinetic_tolerance = v,
             "max_speed" => settings.max_speed = v,
+            "rest_window" => settings.rest_window = v,
             "seed" => seed = v as u64,
             _ => panic!("{key}: not a setting of this bench"),
         }
@@ -53,7 +55,7 @@ fn main() {
         deposit_bed(&spec, &settings, &mut |p| {
             if p.steps >= last + 5000 {
                 last = p.steps;
-                eprintln!("  {:8} f_s {:.1e} t {:7.3} s steps {:7} KE/PE {:.2e} vmax {:.2e} m/s asleep {}/{} ({:.0} s)", p.stage, p.stiffness_scale, p.time, p.steps, p.kinetic_ratio, p.max_speed, p.asleep, p.rocks, clock.elapsed().as_secs_f64());
+                eprintln!("  {:8} f_s {:.1e} t {:7.3} s steps {:7} KE/PE {:.2e} vmax {:.2e} drift {:.2e} m/s asleep {}/{} ({:.0} s)", p.stage, p.stiffness_scale, p.time, p.steps, p.kinetic_ratio, p.max_speed, p.drift_speed, p.asleep, p.rocks, clock.elapsed().as_secs_f64());
             }
             Ok(())
         })
@@ -67,7 +69,7 @@ fn main() {
         }
     };
     for s in &deposit.stages {
-        println!("{:8} f_s {:.1e} dt {:.2e} s steps {:7} t {:6.3} s wall {:7.1} s KE/PE {:.2e} vmax {:.2e} m/s moved {:.2e} m", s.stage, s.stiffness_scale, s.dt, s.steps, s.time, s.wall_s, s.kinetic_ratio, s.max_speed, s.displacement);
+        println!("{:8} f_s {:.1e} dt {:.2e} s steps {:7} t {:6.3} s wall {:7.1} s KE/PE {:.2e} vmax {:.2e} drift {:.2e} m/s moved {:.2e} m", s.stage, s.stiffness_scale, s.dt, s.steps, s.time, s.wall_s, s.kinetic_ratio, s.max_speed, s.drift_speed, s.displacement);
     }
     let steps: u64 = deposit.stages.iter().map(|s| s.steps).sum();
     let bed = &deposit.bed;

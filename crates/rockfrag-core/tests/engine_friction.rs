@@ -8,8 +8,9 @@ use rockfrag_core::math::Vec3;
 const G: f64 = 9.81;
 const MU: f64 = 0.59;
 
-/// Down-slope displacement at 0.1 s and 0.3 s of a 0.4 × 0.4 × 0.2 box, and its acceleration in between.
-fn slide(theta_deg: f64) -> (f64, f64, f64) {
+/// Down-slope displacement at 0.1 s and 0.3 s of a 0.4 × 0.4 × 0.2 box, and its acceleration in
+/// between, with the deposition's contact damping ratio `zeta` (0: off).
+fn slide(theta_deg: f64, zeta: f64) -> (f64, f64, f64) {
     let theta = theta_deg.to_radians();
     let mut w = awake_world(Vec3::new(G * theta.sin(), 0.0, -G * theta.cos()));
     let m = w.add_material(material(0.38, MU, 0.01)).unwrap();
@@ -22,6 +23,7 @@ fn slide(theta_deg: f64) -> (f64, f64, f64) {
     let overlap = mass * G * theta.cos() / (k * 2f64.sqrt());
     w.add_body(body(shape, m, Vec3::new(0.0, 0.0, 0.1 - overlap), Vec3::ZERO)).unwrap();
     w.set_time_step(TimeStep::Auto { safety: 0.15 }).unwrap();
+    w.set_contact_damping(zeta);
     let steps = |t: f64| (t / w.dt()).round() as usize;
     let (n1, n2) = (steps(0.1), steps(0.3));
     w.step(n1).unwrap();
@@ -36,7 +38,7 @@ fn slide(theta_deg: f64) -> (f64, f64, f64) {
 fn sticks_below_and_slides_above_atan_mu() {
     let critical = MU.atan().to_degrees();
     for theta in [critical - 1.0, critical + 1.0, 40.0, 50.0] {
-        let (x1, x2, a) = slide(theta);
+        let (x1, x2, a) = slide(theta, 0.0);
         let expected = G * (theta.to_radians().sin() - MU * theta.to_radians().cos());
         println!("θ = {theta:.2}° (atan μ = {critical:.2}°): displacement at 0.1 s {x1:.3e} m, at 0.3 s {x2:.3e} m, a = {a:.4} m/s², g(sin θ − μ cos θ) = {expected:.4}");
         if theta < critical {
@@ -49,3 +51,15 @@ fn sticks_below_and_slides_above_atan_mu() {
     }
 }
 
+
+/// The deposition's contact damping acts along the normal only: it damps a contact's vibration
+/// but does not brake a rock sliding into its place (a tangential dashpot η = 2 ζ √(m K) would
+/// hold this box to a creep of m g (sin θ − μ cos θ) / η ≈ 2 mm/s).
+#[test]
+fn contact_damping_leaves_the_sliding_acceleration() {
+    let theta = 40.0f64;
+    let (_, x2, a) = slide(theta, 0.3);
+    let expected = G * (theta.to_radians().sin() - MU * theta.to_radians().cos());
+    println!("θ = {theta}°, ζ = 0.3: displacement at 0.3 s {x2:.3e} m, a = {a:.4} m/s², g(sin θ − μ cos θ) = {expected:.4}");
+    assert!((a / expected - 1.0).abs() < 0.02, "a = {a} vs {expected}");
+}

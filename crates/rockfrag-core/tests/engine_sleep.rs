@@ -7,11 +7,12 @@
 //! the sleeping pile freezes a snapshot of that ringing rather than the mean forces.
 mod engine_common;
 use engine_common::*;
+use rockfrag_core::dynamics::sleep::UNBALANCED_WAKE;
 use rockfrag_core::dynamics::{BodyDesc, SleepSettings, World};
 use rockfrag_core::math::Vec3;
 
 const ROCKS: usize = 20;
-const RESTING: SleepSettings = SleepSettings { enabled: true, speed: 2e-2, duration: 0.02, wake_speed: 0.2 };
+const RESTING: SleepSettings = SleepSettings { enabled: true, speed: 2e-2, duration: 0.02, wake_speed: 0.2, unbalanced_wake: UNBALANCED_WAKE };
 
 /// 20 rocks dropped into a 0.35 m box and settled for 2.5 s with deposition damping
 /// (c = 5 /s), then damping off; sleeping off.

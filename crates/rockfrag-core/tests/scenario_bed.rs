@@ -40,7 +40,7 @@ fn a_300_rock_bed_settles_in_its_box_and_is_bit_identical_on_1_and_2_threads() {
     // deposition's own criteria; an undamped hold after it rings and is judged by displacement).
     let last = one.stages.iter().rev().find(|s| s.stage != "hold").unwrap();
     let settings = DepositSettings::default();
-    assert!(last.kinetic_ratio <= settings.kinetic_tolerance && last.max_speed <= settings.max_speed, "{last:?}");
+    assert!(last.kinetic_ratio <= settings.kinetic_tolerance && last.drift_speed <= settings.max_speed, "{last:?}");
     assert_eq!(last.stiffness_scale, spec.material.stiffness_scale);
     // No rock leaves the box: every vertex inside the walls, up to a contact overlap of 1 % of d.
     let tol = 0.01 * spec.particle_size;
@@ -58,4 +58,28 @@ fn a_300_rock_bed_settles_in_its_box_and_is_bit_identical_on_1_and_2_threads() {
     assert!(bed.solid_volume() / (spec.length * spec.width * height) < phi);
     // Same seed, 1 vs 2 threads: bit-identical shapes, positions and orientations.
     assert!(one.bed == two.bed, "the 2-thread bed differs from the 1-thread bed");
+}
+
+/// While later waves are poured, the rocks buried deeper than `freeze_depth` below the pile's
+/// top are held fixed (more of them with every wave), and all are freed before the settle stage.
+#[test]
+fn buried_rocks_are_held_while_the_pile_is_poured_and_freed_before_it_settles() {
+    let spec = BedSpec { count: 120, length: 1.0, width: 1.0, ..spec() };
+    let settings = DepositSettings { wave_layers: 1, freeze_depth: 1.0, ..DepositSettings::default() };
+    let mut reports: Vec<(&'static str, usize)> = Vec::new();
+    let deposit = deposit_bed(&spec, &settings, &mut |p| {
+        reports.push((p.stage, p.fixed));
+        Ok(())
+    })
+    .unwrap();
+    let poured = reports.iter().position(|(stage, _)| *stage == "settle").unwrap();
+    let held: Vec<usize> = reports[..poured].iter().map(|&(_, fixed)| fixed).collect();
+    let mut counts = held.clone();
+    counts.dedup();
+    println!("rocks held fixed while poured (successive counts): {counts:?}");
+    assert!(held.windows(2).all(|w| w[1] >= w[0]), "once buried, a rock stays held until the pour ends");
+    assert!(*held.last().unwrap() > 0, "the lowest rocks are held under the last waves");
+    assert!(reports[poured..].iter().all(|&(_, fixed)| fixed == 0), "all are freed before the settle stage");
+    let last = deposit.stages.iter().rev().find(|s| s.stage != "hold").unwrap();
+    assert!(last.kinetic_ratio <= settings.kinetic_tolerance && last.drift_speed <= settings.max_speed, "{last:?}");
 }

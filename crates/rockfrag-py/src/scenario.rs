@@ -77,6 +77,7 @@ fn deposit_settings(overrides: &Bound<'_, PyDict>) -> PyResult<DepositSettings> 
             ("soft_stiffness_scale", &mut s.soft_stiffness_scale),
             ("wave_layers", &mut wave_layers),
             ("wave_settle_time", &mut s.wave_settle_time),
+            ("freeze_depth", &mut s.freeze_depth),
             ("stiffen_time", &mut s.stiffen_time),
             ("damping", &mut s.damping),
             ("contact_damping", &mut s.contact_damping),
@@ -84,6 +85,7 @@ fn deposit_settings(overrides: &Bound<'_, PyDict>) -> PyResult<DepositSettings> 
             ("time_step_safety", &mut s.time_step_safety),
             ("kinetic_tolerance", &mut s.kinetic_tolerance),
             ("max_speed", &mut s.max_speed),
+            ("rest_window", &mut s.rest_window),
             ("clearance", &mut s.clearance),
             ("hold_time", &mut s.hold_time),
             ("hold_displacement", &mut s.hold_displacement),
@@ -105,8 +107,10 @@ fn progress_dict<'py>(py: Python<'py>, p: &DepositProgress) -> PyResult<Bound<'p
     d.set_item("steps", p.steps)?;
     d.set_item("kinetic_ratio", p.kinetic_ratio)?;
     d.set_item("max_speed", p.max_speed)?;
+    d.set_item("drift_speed", p.drift_speed)?;
     d.set_item("rocks", p.rocks)?;
     d.set_item("asleep", p.asleep)?;
+    d.set_item("fixed", p.fixed)?;
     Ok(d)
 }
 
@@ -189,6 +193,7 @@ fn deposit_bed<'py>(
             st.set_item("wall_s", s.wall_s)?;
             st.set_item("kinetic_ratio", s.kinetic_ratio)?;
             st.set_item("max_speed", s.max_speed)?;
+            st.set_item("drift_speed", s.drift_speed)?;
             st.set_item("displacement", s.displacement)?;
             st.set_item("damping_energy", s.damping_energy)?;
             Ok(st)
@@ -207,6 +212,7 @@ fn deposit_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("soft_stiffness_scale", s.soft_stiffness_scale)?;
     d.set_item("wave_layers", s.wave_layers)?;
     d.set_item("wave_settle_time", s.wave_settle_time)?;
+    d.set_item("freeze_depth", s.freeze_depth)?;
     d.set_item("stiffen_time", s.stiffen_time)?;
     d.set_item("damping", s.damping)?;
     d.set_item("contact_damping", s.contact_damping)?;
@@ -214,6 +220,7 @@ fn deposit_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("time_step_safety", s.time_step_safety)?;
     d.set_item("kinetic_tolerance", s.kinetic_tolerance)?;
     d.set_item("max_speed", s.max_speed)?;
+    d.set_item("rest_window", s.rest_window)?;
     d.set_item("clearance", s.clearance)?;
     d.set_item("hold_time", s.hold_time)?;
     d.set_item("hold_displacement", s.hold_displacement)?;

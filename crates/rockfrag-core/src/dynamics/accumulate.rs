@@ -8,7 +8,6 @@
 //! and added in half order; waking by a fast neighbour then runs over the touching pairs in
 //! pair order, reading only their gates (`PairGate::touching`).
 use super::body::Bodies;
-use super::sleep::UNBALANCED_WAKE;
 use super::world::World;
 use crate::contact::history::{Contactee, PairGate, PairState};
 use crate::math::Vec3;
@@ -153,13 +152,13 @@ impl World {
             }
         }
         // A sleeper whose support went away (a contact opened under it) or that is pushed
-        // off balance wakes: see `sleep::UNBALANCED_WAKE`.
-        let g = self.gravity.length();
+        // off balance wakes: see `SleepSettings::unbalanced_wake`.
+        let (g, unbalanced_wake) = (self.gravity.length(), self.sleep.unbalanced_wake);
         for i in 0..b.len() {
             if b.asleep[i] {
                 let weight = b.masses[i] * g;
-                let unbalanced = (b.forces[i] + b.masses[i] * self.gravity).length() > UNBALANCED_WAKE * weight
-                    || b.torques[i].length() > UNBALANCED_WAKE * weight * b.radii[i];
+                let unbalanced = (b.forces[i] + b.masses[i] * self.gravity).length() > unbalanced_wake * weight
+                    || b.torques[i].length() > unbalanced_wake * weight * b.radii[i];
                 if unbalanced {
                     b.wake(i);
                 }

@@ -570,9 +570,11 @@ impl World {
     }
 
     /// Temporary viscous contact damping for deposition only, as the damping ratio ζ in [0, 1]
-    /// of each contact's spring (Cundall & Strack 1979): a force −η v_rel at the contact point,
-    /// η = 2 ζ √(m* K_nl), m* = m_a m_b/(m_a + m_b) (m_a against a wall), the normal part limited
-    /// so that the contact never pulls. Unlike mass-proportional damping it damps the contact
+    /// of each contact's spring (Cundall & Strack 1979): a force −η (v_rel·n) n at the contact
+    /// point, η = 2 ζ √(m* K_nl), m* = m_a m_b/(m_a + m_b) (m_a against a wall), limited so that
+    /// the contact never pulls. Normal only, so sliding and rolling are left to friction (a
+    /// tangential dashpot would hold a sliding rock to a slow creep that passes for rest).
+    /// Unlike mass-proportional damping it damps the contact
     /// vibrations (a damping ratio c/(2ω) of under 1 % at ω = √(K/m) for c = 10/s) and leaves
     /// free fall alone; a linear spring with it rebounds with ε = exp(−β t_end), β = ζ ω₀,
     /// ω = ω₀ √(1 − ζ²), ω t_end = π − atan(2βω/(ω² − β²)) (the contact ends when the force

@@ -125,8 +125,10 @@ fn apply_laws(cx: &LawContext, p: &mut PairState) {
     };
 }
 
-/// The temporary contact damping force on body a (see `World::set_contact_damping`): −η v_rel
-/// with η = 2 ζ √(m* K_nl), its normal part at most the spring's normal force (no pull).
+/// The temporary contact damping force on body a (see `World::set_contact_damping`):
+/// −η (v_rel·n) n with η = 2 ζ √(m* K_nl), at most the spring's normal force the other way (no
+/// pull). Normal only: it damps the contact's vibration and leaves sliding and rolling, the
+/// motions that carry a rock to its place, to friction alone.
 fn contact_damping(cx: &LawContext, p: &PairState, law: &PairLaw, normal_force: f64, normal: Vec3, relative: Vec3) -> Vec3 {
     if cx.contact_damping == 0.0 {
         return Vec3::ZERO;
@@ -136,14 +138,9 @@ fn contact_damping(cx: &LawContext, p: &PairState, law: &PairLaw, normal_force: 
         Contactee::Body(_) => b.masses[p.ia] * b.masses[p.ib] / (b.masses[p.ia] + b.masses[p.ib]),
         Contactee::Wall(_) => b.masses[p.ia],
     };
-    let force = -relative * (2.0 * cx.contact_damping * (mass * law.normal.loading).sqrt());
     // Along −normal the force on a pushes it away from b; a negative push would pull.
-    let push = -force.dot(normal);
-    if push < -normal_force {
-        force + normal * (push + normal_force)
-    } else {
-        force
-    }
+    let push = relative.dot(normal) * (2.0 * cx.contact_damping * (mass * law.normal.loading).sqrt());
+    -normal * push.max(-normal_force)
 }
 
 impl World {

@@ -8,8 +8,9 @@
 //!    undamped until its highest rock could have landed (t = √(2 Δz / g)) and is damped for
 //!    `wave_settle_time` before the next one comes. No rock falls more than a wave's height (a
 //!    2000-rock lattice is ≈ 14 m tall, a wave of 4 layers ≈ 0.9 m). The pile under the waves
-//!    does not sleep, though (measured: 0 of 244–488 rocks asleep while 1000 rocks are poured),
-//!    so a step costs what the whole pile costs.
+//!    does not sleep (measured: 0 of 244–488 rocks asleep while 1000 rocks are poured), so the
+//!    rocks buried deeper than `freeze_depth` below its top are held fixed until the last wave
+//!    has landed: a step costs what the top of the pile costs, not the whole pile.
 //! 2. Soft springs while only bed rocks exist: the rocks fall and settle with the stiffness
 //!    scale f_s,soft (default 1e-3). The stable step dt = c·√(m/K) grows as 1/√f_s, so 1e-3
 //!    gives a ≈ 30× larger step than f_s = 1. The impact energy of a collision does not depend
@@ -17,8 +18,8 @@
 //! 3. Temporary numerical damping, switched off before the bed is returned (never active during
 //!    an impact), with the energy it removes booked by the engine's energy balance (reported per
 //!    stage): mass-proportional damping c = `damping` (v and L decay as exp(−c t)) after each
-//!    wave's fall and while the pile settles, and optionally viscous contact damping
-//!    (`contact_damping`, off by default, see there). A Cundall-type local damping, α|F|
+//!    wave's fall and while the pile settles, and viscous normal contact damping
+//!    (`contact_damping`, see there) in every stage but the hold. A Cundall-type local damping, α|F|
 //!    against the motion, was tried and kept the pile rattling (KE/PE 3e-4 after 2.8 s against
 //!    9e-6 without it, 300 rocks). What keeps a pile from resting is measured in two-rock
 //!    stacks: with friction 0.59 a rock leaning on another and on the floor still moves at
@@ -47,11 +48,18 @@
 //!    bed starts in equilibrium instead of jumping.
 //!
 //! At rest means: kinetic energy ≤ `kinetic_tolerance` × the bed's potential energy scale
-//! Σ m_i g z_i, and the largest surface speed |v_i| + |ω_i| r_i ≤ `max_speed` (spec §1.2).
-//! Checked every `check_every` steps, so the result depends only on the inputs and the seed.
+//! Σ m_i g z_i, and the largest drift speed of a rock's surface ≤ `max_speed` (spec §1.2): its
+//! displacement and rotation over the last `rest_window`, (|Δx_i| + |Δθ_i| r_i) / window. A drift,
+//! not the instantaneous speed |v_i| + |ω_i| r_i (reported beside it): a few rocks of a pile
+//! vibrate in place on their contacts at a few hundred hertz with amplitudes of about 1e-4 d, at
+//! 0.01–0.03 m/s, for seconds even with the contact damping (measured: 1000 rocks, f_s = 1e-3,
+//! 30 of them awake at that speed for 20 s), while going nowhere; a rock that creeps or rolls
+//! drifts. Checked every `check_every` steps, so the result depends only on the inputs and the
+//! seed.
 use super::bed::{Bed, BedRock};
 use super::lattice::bcc_sites;
-use crate::dynamics::{BodyDesc, SleepSettings, TimeStep, World};
+use crate::dynamics::sleep::UNBALANCED_WAKE;
+use crate::dynamics::{BodyDesc, BodyId, SleepSettings, TimeStep, World};
 use crate::geometry::{random_rock, ConvexPolyhedron, RockParams};
 use crate::material::Material;
 use crate::math::{Rot3, Vec3};
@@ -96,16 +104,30 @@ pub struct DepositSettings {
     pub wave_layers: usize,
     /// Damped time each wave gets after its fall before the next wave comes (s).
     pub wave_settle_time: f64,
+    /// Depth, in particle sizes, below the pile's top beyond which a poured rock is held fixed
+    /// while the later waves come (all are freed before the settle stage); 0: none is held.
+    /// The landing waves stir only the top few layers, but without this every rock of the pile
+    /// costs a step: none of them sleeps while waves keep landing. Measured on the 2000-rock bed
+    /// (16 waves, 2 threads): the pour took 144 s with the default 4, against 1248 s before.
+    pub freeze_depth: f64,
     /// Duration of the stiffness ramp from the soft f_s to the material's (s).
     pub stiffen_time: f64,
     /// Rate c (1/s) of the engine's temporary mass-proportional damping while the fallen rocks
     /// settle (v and L decay as exp(−c t); a rock sliding into place creeps at most at g/c).
     pub damping: f64,
-    /// Damping ratio ζ in [0, 1] of the temporary contact damping in every stage but the hold
-    /// (`World::set_contact_damping`): it damps the contact vibrations, which mass-proportional
-    /// damping barely touches, and does not brake free fall. Off by default: on the 300-rock
-    /// test bed ζ = 0.3 let more rocks sleep while settling but made the deposition slower
-    /// (257 s and not done, against 168 s without it; with c = 2/s: 196 s, and no hold passed).
+    /// Damping ratio ζ in [0, 1] of the temporary normal contact damping in every stage but the
+    /// hold (`World::set_contact_damping`). Normal only, it neither brakes free fall nor holds
+    /// back a rock sliding or rolling into its place. It damps the contact vibrations, which
+    /// mass-proportional damping barely touches (c/(2ω) ≈ 0.4 % for c = 10/s at ω ≈ 1300 rad/s,
+    /// f_s = 1e-3): polyhedral contacts whose force acts at the overlap's centre are not exactly
+    /// conservative, and in a pile such vibrations, on the elastic unloading line of the
+    /// Walton–Braun law, are pumped (the 2000-rock bed at f_s = 1e-3 and c = 10/s, after 1 s:
+    /// 59 rocks above 0.02 m/s and 921 above 5e-3 m/s; with a full-vector ζ = 0.2, 14 and 56).
+    /// Measured (ζ = 0.3 against 0, the other settings at their defaults; the runs without it
+    /// woke the sleepers at half their weight of imbalance, see `deposition_sleep`): the 2000-rock bench
+    /// bed (f_s = 0.1) settles at f_s = 1e-3 in 1.93 s simulated, against a drift still at
+    /// 1.2–5.8e-2 m/s after 6 s without it; the 300-rock test bed (f_s = 1e-3) is done in 67800
+    /// steps instead of 111200, its hold passed at the third try instead of the first.
     pub contact_damping: f64,
     /// Damping rate (1/s) in the stiffening stages, where only elastic vibration is left.
     pub stiffen_damping: f64,
@@ -113,8 +135,11 @@ pub struct DepositSettings {
     pub time_step_safety: f64,
     /// At rest: kinetic energy / Σ m g z below this.
     pub kinetic_tolerance: f64,
-    /// At rest: largest surface speed |v| + |ω| r below this (m/s).
+    /// At rest: largest drift speed of a rock's surface over `rest_window` below this (m/s).
     pub max_speed: f64,
+    /// Time over which the drift speed is measured (s): long against the contact vibrations'
+    /// periods (≈ 5 ms at f_s = 1e-3), so that a vibration of amplitude A adds at most 2A/window.
+    pub rest_window: f64,
     /// Clearance between the rocks' bounding spheres on the start lattice, relative to their
     /// diameter (≥ 0).
     pub clearance: f64,
@@ -137,13 +162,15 @@ impl Default for DepositSettings {
             soft_stiffness_scale: 1e-3,
             wave_layers: 4,
             wave_settle_time: 0.1,
+            freeze_depth: 4.0,
             stiffen_time: 0.2,
             damping: 10.0,
-            contact_damping: 0.0,
+            contact_damping: 0.3,
             stiffen_damping: 20.0,
             time_step_safety: 0.2,
             kinetic_tolerance: 1e-6,
             max_speed: 5e-3,
+            rest_window: 0.05,
             clearance: 0.02,
             hold_time: 0.1,
             hold_displacement: 5e-3,
@@ -160,6 +187,7 @@ impl DepositSettings {
             ("soft_stiffness_scale", self.soft_stiffness_scale, self.soft_stiffness_scale > 0.0 && self.soft_stiffness_scale <= 1.0, "in (0, 1]"),
             ("wave_layers", self.wave_layers as f64, self.wave_layers >= 1, ">= 1"),
             ("wave_settle_time", self.wave_settle_time, self.wave_settle_time >= 0.0, ">= 0 s"),
+            ("freeze_depth", self.freeze_depth, self.freeze_depth >= 0.0, ">= 0 particle sizes"),
             ("stiffen_time", self.stiffen_time, self.stiffen_time >= 0.0, ">= 0 s"),
             ("damping", self.damping, self.damping >= 0.0, ">= 0 1/s"),
             ("contact_damping", self.contact_damping, (0.0..=1.0).contains(&self.contact_damping), "in [0, 1]"),
@@ -167,6 +195,7 @@ impl DepositSettings {
             ("time_step_safety", self.time_step_safety, self.time_step_safety > 0.0 && self.time_step_safety <= 1.0, "in (0, 1]"),
             ("kinetic_tolerance", self.kinetic_tolerance, self.kinetic_tolerance > 0.0, "> 0"),
             ("max_speed", self.max_speed, self.max_speed > 0.0, "> 0 m/s"),
+            ("rest_window", self.rest_window, self.rest_window > 0.0, "> 0 s"),
             ("clearance", self.clearance, self.clearance >= 0.0, ">= 0"),
             ("hold_time", self.hold_time, self.hold_time >= 0.0, ">= 0 s"),
             ("hold_displacement", self.hold_displacement, self.hold_displacement > 0.0, "> 0"),
@@ -195,12 +224,16 @@ pub struct DepositProgress {
     pub steps: u64,
     /// Kinetic energy / Σ m g z.
     pub kinetic_ratio: f64,
-    /// Largest surface speed (m/s).
+    /// Largest surface speed |v| + |ω| r now (m/s).
     pub max_speed: f64,
+    /// Largest drift speed over the last complete `rest_window` (m/s; infinite before the first).
+    pub drift_speed: f64,
     /// Rocks in the world.
     pub rocks: usize,
     /// How many of them sleep (the engine's sleeping).
     pub asleep: usize,
+    /// How many of them are held fixed, buried in the pile while it is poured (`freeze_depth`).
+    pub fixed: usize,
 }
 
 /// What one stage did.
@@ -222,6 +255,8 @@ pub struct StageReport {
     pub kinetic_ratio: f64,
     /// Largest surface speed at the end (m/s).
     pub max_speed: f64,
+    /// Largest drift speed over the stage's last complete `rest_window` (m/s).
+    pub drift_speed: f64,
     /// Largest displacement of a rock over the stage (m).
     pub displacement: f64,
     /// Energy removed by the numerical damping (and by bodies put to sleep) in this stage, as
@@ -282,7 +317,8 @@ pub fn deposit_bed(spec: &BedSpec, settings: &DepositSettings, progress: Progres
 /// history, as a loaded bed file is), undamped and with sleeping off, must keep every rock
 /// within `hold_displacement`·d of its place for `hold_time`. The rebuild rings elastically
 /// (the tangential springs restart from zero) at speeds ~ g·√(m/K) but goes nowhere; a rock
-/// with an unbalanced acceleration a moves a·t²/2 and fails. If it does not, it is damped in that world until at rest and tried
+/// with an unbalanced acceleration a moves a·t²/2 and fails. If it does not, it is damped in that world (sleeping
+/// on again) until at rest and tried
 /// again, at most `MAX_HOLD_ATTEMPTS` times. Returns whether a hold passed; the bed kept is the
 /// state at the start of the hold that passed, or the last relaxed state.
 #[allow(clippy::too_many_arguments)]
@@ -310,6 +346,7 @@ fn hold(
         }
         stage.world.set_numerical_damping(settings.stiffen_damping);
         stage.world.set_contact_damping(settings.contact_damping);
+        stage.world.set_sleep(deposition_sleep(spec, settings));
         stages.push(stage.run("relax", settings, progress, None, &mut |m| m.at_rest)?);
         *rocks = read_rocks(&world)?;
     }
@@ -420,11 +457,22 @@ fn build_world(
         world.add_material(stage_material(m)).map_err(|e| e.to_string())?;
     }
     world.add_box(spec.length, spec.width, wall_height, WALL_MATERIAL);
+    world.set_sleep(deposition_sleep(spec, settings));
     for r in rocks {
         add_rock(&mut world, r)?;
     }
     world.set_time_step(TimeStep::Auto { safety: settings.time_step_safety }).map_err(|e| e.to_string())?;
     Ok(world)
+}
+
+/// The engine's sleeping with sleepers woken at half the imbalance the hold rejects: a rock
+/// pushed off balance by f·m g moves f g t²/2 in the hold, so f = `hold_displacement`·d /
+/// (g·`hold_time`²) is half of what fails it (≈ 0.01 with the defaults, against the engine's
+/// [`UNBALANCED_WAKE`] = 0.5, at which a sleeper leaning on its neighbours stays asleep and the
+/// bed passes for at rest until the hold wakes it).
+fn deposition_sleep(spec: &BedSpec, settings: &DepositSettings) -> SleepSettings {
+    let f = settings.hold_displacement * spec.particle_size / (spec.gravity * settings.hold_time * settings.hold_time);
+    SleepSettings { unbalanced_wake: f.min(UNBALANCED_WAKE), ..SleepSettings::default() }
 }
 
 /// Add bed rock `r`, at rest, of the rock material.
@@ -473,7 +521,8 @@ struct StageRun<'a> {
 impl StageRun<'_> {
     /// Pour the rocks in waves (module documentation, 1): each wave's lattice layers are moved
     /// down to just above the pile, added, fall undamped until their highest rock could have
-    /// landed, and are damped for `wave_settle_time` before the next wave comes.
+    /// landed, and are damped for `wave_settle_time` before the next wave comes. After each
+    /// wave the rocks buried deeper than `freeze_depth` are held fixed; all are freed at the end.
     fn pour(&mut self, spec: &BedSpec, settings: &DepositSettings, start: &Start, stages: &mut Vec<StageReport>, progress: Progress) -> Result<(), String> {
         let gap = settings.clearance * start.spacing;
         for (k, wave) in start.waves.iter().enumerate() {
@@ -491,6 +540,32 @@ impl StageRun<'_> {
             stages.push(self.run("fall", settings, progress, None, &mut |m| m.time >= fall_time)?);
             self.world.set_numerical_damping(settings.damping);
             stages.push(self.run("land", settings, progress, None, &mut |m| m.time >= settings.wave_settle_time)?);
+            if settings.freeze_depth > 0.0 {
+                self.freeze_buried(settings.freeze_depth * spec.particle_size)?;
+            }
+        }
+        let held: Vec<BodyId> = self.world.body_ids().iter().zip(self.world.fixed_flags()).filter(|(_, &f)| f).map(|(&id, _)| id).collect();
+        for id in held {
+            self.world.set_fixed(id, false).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+
+    /// Hold fixed every rock whose top lies more than `depth` below the pile's top.
+    fn freeze_buried(&mut self, depth: f64) -> Result<(), String> {
+        let tops: Vec<f64> = self.world.positions().iter().zip(self.radii).map(|(p, r)| p.z + r).collect();
+        let pile = tops.iter().copied().fold(0.0, f64::max);
+        let buried: Vec<BodyId> = self
+            .world
+            .body_ids()
+            .iter()
+            .zip(&tops)
+            .zip(self.world.fixed_flags())
+            .filter(|((_, &top), &fixed)| !fixed && top < pile - depth)
+            .map(|((&id, _), _)| id)
+            .collect();
+        for id in buried {
+            self.world.set_fixed(id, true).map_err(|e| e.to_string())?;
         }
         Ok(())
     }
@@ -509,6 +584,7 @@ impl StageRun<'_> {
         let (t0, steps0) = (self.world.time(), *self.steps);
         let damped0 = damping_energy(self.world);
         let start = self.world.positions().to_vec();
+        let mut drift = Drift::new(self.world);
         loop {
             if let Some(hook) = before_block.as_mut() {
                 hook(self.world, self.world.time() - t0)?;
@@ -517,9 +593,11 @@ impl StageRun<'_> {
             *self.steps += settings.check_every as u64;
             let time = self.world.time() - t0;
             let (kinetic_ratio, max_speed) = rest_measures(self.world, self.radii, self.g);
-            let (rocks, asleep) = (self.world.body_count(), self.world.asleep_flags().iter().filter(|&&a| a).count());
-            progress(&DepositProgress { stage, stiffness_scale: self.stiffness, time, steps: *self.steps, kinetic_ratio, max_speed, rocks, asleep })?;
-            let at_rest = kinetic_ratio <= settings.kinetic_tolerance && max_speed <= settings.max_speed;
+            let drift_speed = drift.update(self.world, self.radii, settings.rest_window);
+            let count = |flags: &[bool]| flags.iter().filter(|&&f| f).count();
+            let (rocks, asleep, fixed) = (self.world.body_count(), count(self.world.asleep_flags()), count(self.world.fixed_flags()));
+            progress(&DepositProgress { stage, stiffness_scale: self.stiffness, time, steps: *self.steps, kinetic_ratio, max_speed, drift_speed, rocks, asleep, fixed })?;
+            let at_rest = kinetic_ratio <= settings.kinetic_tolerance && drift_speed <= settings.max_speed;
             let displacement = self.world.positions().iter().zip(&start).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
             if done(&Measures { at_rest, time, displacement }) {
                 return Ok(StageReport {
@@ -531,6 +609,7 @@ impl StageRun<'_> {
                     wall_s: clock.elapsed().as_secs_f64(),
                     kinetic_ratio,
                     max_speed,
+                    drift_speed,
                     displacement,
                     damping_energy: damping_energy(self.world) - damped0,
                 });
@@ -538,12 +617,49 @@ impl StageRun<'_> {
             if time > settings.max_stage_time {
                 return Err(format!(
                     "bed deposition: stage '{stage}' (f_s = {:.3e}) not at rest after {time:.3} s simulated \
-                     (kinetic/potential = {kinetic_ratio:.3e}, max speed = {max_speed:.3e} m/s); raise \
+                     (kinetic/potential = {kinetic_ratio:.3e}, drift speed = {drift_speed:.3e} m/s); raise \
                      deposit.max_stage_time = {} or loosen deposit.kinetic_tolerance / deposit.max_speed",
                     self.stiffness, settings.max_stage_time
                 ));
             }
         }
+    }
+}
+
+/// The rocks' poses at the start of the current rest window, and the drift speed of the last
+/// complete one.
+struct Drift {
+    time: f64,
+    positions: Vec<Vec3>,
+    orientations: Vec<Rot3>,
+    speed: f64,
+}
+
+impl Drift {
+    fn new(world: &World) -> Self {
+        Drift { time: world.time(), positions: world.positions().to_vec(), orientations: world.orientations().to_vec(), speed: f64::INFINITY }
+    }
+
+    /// When a window of at least `window` has passed since its start: the largest
+    /// (|Δx_i| + |Δθ_i| r_i) / elapsed over the rocks becomes the drift speed and a new window
+    /// starts. Returns the drift speed of the last complete window.
+    fn update(&mut self, world: &World, radii: &[f64], window: f64) -> f64 {
+        let elapsed = world.time() - self.time;
+        if elapsed >= window {
+            let (positions, orientations) = (world.positions(), world.orientations());
+            self.speed = positions
+                .iter()
+                .zip(orientations)
+                .zip(self.positions.iter().zip(&self.orientations))
+                .zip(radii)
+                .map(|(((x, q), (x0, q0)), r)| x.distance(*x0) + q.angle_between(*q0) * r)
+                .fold(0.0, f64::max)
+                / elapsed;
+            self.time = world.time();
+            self.positions.copy_from_slice(positions);
+            self.orientations.copy_from_slice(orientations);
+        }
+        self.speed
     }
 }
 
@@ -591,13 +707,33 @@ mod tests {
     }
 
     #[test]
-    fn bad_settings_and_specs_are_named() {
-        let mut s = DepositSettings::default();
-        assert!(s.validate().is_ok());
-        s.wave_layers = 0;
-        assert!(s.validate().unwrap_err().contains("wave_layers"));
-        let spec = BedSpec {
-            count: 0,
+    fn the_drift_speed_is_the_surface_motion_over_a_complete_window() {
+        // A cube in free flight at v with spin ω about a principal axis: it drifts at |v| + ω r.
+        let mut world = World::new(Vec3::ZERO);
+        let m = world.add_material(Material::ore()).unwrap();
+        let corners: Vec<Vec3> = (0..8).map(|i| Vec3::new((i & 1) as f64 - 0.5, ((i >> 1) & 1) as f64 - 0.5, ((i >> 2) & 1) as f64 - 0.5) * 0.2).collect();
+        let cube = ConvexPolyhedron::from_points(&corners).unwrap();
+        let r = cube.bounding_radius();
+        let (v, w) = (Vec3::new(0.003, -0.004, 0.0), 0.02);
+        let desc = BodyDesc { velocity: v, angular_velocity: Vec3::new(0.0, 0.0, w), ..BodyDesc::new(cube, m, Vec3::ZERO) };
+        world.add_body(desc).unwrap();
+        world.set_time_step(TimeStep::Fixed(1e-5)).unwrap();
+        let mut drift = Drift::new(&world);
+        world.step(4000).unwrap();
+        assert_eq!(drift.update(&world, &[r], 0.045), f64::INFINITY, "no window complete yet");
+        world.step(1000).unwrap();
+        let speed = drift.update(&world, &[r], 0.045);
+        let expected = v.length() + w * r;
+        assert!((speed / expected - 1.0).abs() < 1e-6, "{speed} vs {expected}");
+        // A new window started: the same motion gives the same drift only once it is complete.
+        world.step(3000).unwrap();
+        assert_eq!(drift.update(&world, &[r], 0.045), speed);
+    }
+
+    /// One ore rock of 0.2 m in a 1 m box.
+    fn one_rock() -> BedSpec {
+        BedSpec {
+            count: 1,
             particle_size: 0.2,
             length: 1.0,
             width: 1.0,
@@ -606,7 +742,28 @@ mod tests {
             rock: RockParams::default(),
             gravity: 9.81,
             seed: 0,
-        };
+        }
+    }
+
+    #[test]
+    fn deposition_sleepers_wake_at_half_the_imbalance_the_hold_rejects() {
+        let spec = one_rock();
+        let settings = DepositSettings::default();
+        // A rock off balance by f m g moves f g t²/2 in the hold: at f it moves half the limit.
+        let f = deposition_sleep(&spec, &settings).unbalanced_wake;
+        let moved = 0.5 * f * spec.gravity * settings.hold_time * settings.hold_time;
+        assert!((moved / (settings.hold_displacement * spec.particle_size) - 0.5).abs() < 1e-12, "f = {f}");
+        let no_hold = DepositSettings { hold_time: 0.0, ..settings };
+        assert_eq!(deposition_sleep(&spec, &no_hold).unbalanced_wake, UNBALANCED_WAKE);
+    }
+
+    #[test]
+    fn bad_settings_and_specs_are_named() {
+        let mut s = DepositSettings::default();
+        assert!(s.validate().is_ok());
+        s.wave_layers = 0;
+        assert!(s.validate().unwrap_err().contains("wave_layers"));
+        let spec = BedSpec { count: 0, ..one_rock() };
         let err = deposit_bed(&spec, &DepositSettings::default(), &mut |_| Ok(())).unwrap_err();
         assert!(err.contains("bed.count = 0"), "{err}");
     }
