@@ -246,7 +246,7 @@ def _deposit_bar():
 
     def report(state: dict) -> None:
         bar.set_postfix(stage=state.get("stage"), kinetic=f"{state.get('kinetic_ratio', 0):.1e}",
-                        refresh=False)
+                        drift=f"{state.get('drift_speed', 0):.1e} m/s", refresh=False)
         bar.update(1)
     return report
 
