@@ -341,9 +341,9 @@ mod tests {
 
     #[test]
     fn a_face_resting_flat_on_a_face_is_kept_beside_its_near_tied_rivals() {
-        // Face 0 of b lies flat on face 0 of a, 0.2 mm deep, rocking by up to 3e-4 rad and
-        // creeping sideways: the face of a, the face of b and the pairs of their edges are
-        // nearly tied and take turns as the facet of least overlap.
+        // Face 0 of b lies flat on face 0 of a, 0.2 mm deep, rocking by up to 1e-3 rad about
+        // two axes and creeping sideways: the face of a, the face of b and the pairs of their
+        // edges are nearly tied and take turns as the facet of least overlap.
         let mut seen = Tracked::default();
         for seed in [5, 15, 25, 35] {
             let (a, b) = (rock(seed), rock(seed + 1));

@@ -7,7 +7,7 @@
 //! are booked for pairs evaluated this step (one body moving before any waking), per half,
 //! and added in half order; waking by a fast neighbour then runs over the touching pairs in
 //! pair order, reading only their gates (`PairGate::touching`).
-use super::body::Bodies;
+use super::body::{moving, Bodies};
 use super::world::World;
 use crate::contact::history::{Contactee, PairGate, PairState};
 use crate::math::Vec3;
@@ -66,7 +66,7 @@ struct Flags<'a> {
 
 impl Flags<'_> {
     fn moves(&self, i: usize) -> bool {
-        !self.fixed[i] && !self.asleep[i]
+        moving(self.fixed, self.asleep, i)
     }
 }
 

@@ -167,7 +167,7 @@ impl Bodies {
 
     /// Whether body i is integrated this step.
     pub fn moves(&self, i: usize) -> bool {
-        !self.fixed[i] && !self.asleep[i]
+        moving(&self.fixed, &self.asleep, i)
     }
 
     /// Wake body i (it is integrated again and its quiet time restarts).
@@ -175,4 +175,10 @@ impl Bodies {
         self.asleep[i] = false;
         self.quiet_time[i] = 0.0;
     }
+}
+
+/// Whether body i is integrated this step, from the fixed and asleep flags alone (for loops
+/// that hold other fields of `Bodies` mutably).
+pub(super) fn moving(fixed: &[bool], asleep: &[bool], i: usize) -> bool {
+    !fixed[i] && !asleep[i]
 }

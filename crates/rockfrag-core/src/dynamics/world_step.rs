@@ -9,6 +9,7 @@
 //! v += (F/m + g) h/2;  L += τ h/2            (kick)
 //! ```
 //! Tangential displacements use the mid-step velocities, which are exactly those of the drift.
+use super::body::moving;
 use super::error::EngineError;
 use super::parallel::{self, each_light_mut2, each_mut2, each_mut3};
 use super::rotation::{angular_velocity, free_rotor_step};
@@ -80,7 +81,7 @@ impl World {
         let (g, c) = (self.gravity, self.damping);
         let damp = (-c * h).exp();
         let (masses, forces, fixed, asleep) = (&b.masses, &b.forces, &b.fixed, &b.asleep);
-        let moves = |i: usize| !fixed[i] && !asleep[i];
+        let moves = |i: usize| moving(fixed, asleep, i);
         self.scratch.clear();
         self.scratch.resize(b.len(), 0.0);
         each_light_mut2(&mut b.velocities, &mut self.scratch, |i, v, lost| {
@@ -111,7 +112,7 @@ impl World {
     fn drift(&mut self, h: f64) {
         let b = &mut self.bodies;
         let (fixed, asleep) = (&b.fixed, &b.asleep);
-        let moves = |i: usize| !fixed[i] && !asleep[i];
+        let moves = |i: usize| moving(fixed, asleep, i);
         let (v, l, inertia) = (&b.velocities, &b.angular_momenta, &b.inertias);
         // The position, the free-rotor step (sines and cosines) and ω: the costly grain.
         each_mut3(&mut b.positions, &mut b.orientations, &mut b.angular_velocities, |i, x, q, w| {
