@@ -8,8 +8,8 @@ import pytest
 
 from rockfrag.cli import main
 from rockfrag.config import ConfigError
-from rockfrag.convergence import (load_study, paired_difference, study_from_dict, value_status,
-                                  verdict)
+from rockfrag.convergence import (load_study, paired_difference, share_runs, study_from_dict,
+                                  value_status, verdict)
 from rockfrag.config.scenario import read_toml
 
 DATA = Path(__file__).parent / "data"
@@ -107,6 +107,21 @@ def test_rockfrag_converge_runs_and_analyses_a_tiny_study(tmp_path, capsys):
     # started again: nothing to run, the same tables
     assert main(["converge", str(STUDY), "--out", str(out), "--quiet"]) == 0
     pd.testing.assert_frame_equal(pd.read_csv(out / "analysis" / "values.csv"), values)
+    # values added to a setting extend the study: the setting's earlier sweep is kept aside as
+    # <key>.before-1 and its finished runs are taken into the new sweep, not run again
+    bigger = tmp_path / "bigger.toml"
+    bigger.write_text(STUDY.read_text().replace("values = [0.2, 0.1]", "values = [0.2, 0.1, 0.05]"))
+    assert main(["converge", str(bigger), "--out", str(out), "--only", "bed.width", "--quiet"]) == 0
+    before = out / "solver.time_step_safety.before-1"
+    assert len(list((before / "runs").glob("p*"))) == 12 and not (out / "solver.time_step_safety").exists()
+    study = load_study(bigger)
+    step = study.varied[0]
+    assert share_runs(study.sweep_spec(step, out / "beds"), out / step.directory, [before]) == 12
+    # another base is another study: refused, naming the way out
+    other = tmp_path / "other.toml"
+    other.write_text(STUDY.read_text().replace("repeats = 3", "repeats = 4"))
+    assert main(["converge", str(other), "--out", str(out), "--quiet"]) != 0
+    assert "holds another study" in capsys.readouterr().err
 
 
 def test_rockfrag_check_validates_a_study_file(capsys, tmp_path):

@@ -196,7 +196,8 @@ def run_study(study: ConvergenceStudy, out: str | os.PathLike, *, only: list[str
         if progress:
             print(f"converge: {v.key} = {list(v.values)} {v.unit or '(SI)'}", flush=True)
         spec = study.sweep_spec(v, out / "beds")
-        shared = share_runs(spec, out / v.directory, [out / w.directory for w in study.varied if w is not v])
+        donors = [out / w.directory for w in study.varied if w is not v] + _previous_directories(out, v)
+        shared = share_runs(spec, out / v.directory, donors)
         if progress and shared:
             print(f"converge: {shared} run(s) of {v.key} taken from the other settings' identical runs", flush=True)
         try:
@@ -247,20 +248,60 @@ def share_runs(spec: SweepSpec, out: Path, others: list[Path]) -> int:
     return copied
 
 
+def _study_description(study: ConvergenceStudy) -> dict:
+    """What ``out/study.json`` holds: base, tolerance, modes and the varied settings."""
+    return json.loads(json.dumps({"base": study.base, "tolerance": study.tolerance,
+                                  "modes": list(study.modes),
+                                  "vary": [{"key": v.key, "values": list(v.values), "unit": v.unit,
+                                            "reference": v.reference} for v in study.varied]}))
+
+
+def _extended_settings(held: dict, description: dict) -> list[str] | None:
+    """The keys whose values ``description`` extends, when it is ``held`` with values (or
+    settings) added: the same base, tolerance and modes, and every held setting kept with its
+    unit and all its values. None when it is another study."""
+    if any(held.get(k) != description.get(k) for k in ("base", "tolerance", "modes")):
+        return None
+    new = {v["key"]: v for v in description["vary"]}
+    extended = []
+    for v in held["vary"]:
+        w = new.get(v["key"])
+        if w is None or w["unit"] != v["unit"] or not set(v["values"]) <= set(w["values"]):
+            return None
+        if w != v:
+            extended.append(v["key"])
+    return extended
+
+
+def _previous_directories(out: Path, varied: Varied) -> list[Path]:
+    """The earlier sweep directories of a setting whose values were extended."""
+    return sorted(out.glob(f"{varied.directory}.before-*"))
+
+
 def _check_same_study(study: ConvergenceStudy, out: Path) -> None:
+    """Write ``out/study.json``, or check that ``out`` holds this study or one it extends.
+
+    A study file may add values to a varied setting (or add settings): the setting's earlier
+    sweep directory is kept as ``<key>.before-N`` and its runs are taken into the new sweep
+    (:func:`share_runs`), so nothing finished is run again."""
     from rockfrag.results import write_json
 
-    description = json.loads(json.dumps({"base": study.base, "tolerance": study.tolerance,
-                                         "modes": list(study.modes),
-                                         "vary": [{"key": v.key, "values": list(v.values), "unit": v.unit,
-                                                   "reference": v.reference} for v in study.varied]}))
+    description = _study_description(study)
     path = out / "study.json"
     if path.exists():
-        if json.loads(path.read_text()) != description:
+        held = json.loads(path.read_text())
+        if held == description:
+            return
+        extended = _extended_settings(held, description)
+        if extended is None:
             raise ValueError(f"{out} holds another study (its study.json differs from "
-                             f"{study.source or 'this study'}): use another --out")
-    else:
-        write_json(path, description)
+                             f"{study.source or 'this study'} in more than added values): use another --out")
+        for key in extended:
+            directory = out / next(v.directory for v in study.varied if v.key == key)
+            if directory.exists():
+                n = len(list(out.glob(f"{directory.name}.before-*"))) + 1
+                directory.rename(out / f"{directory.name}.before-{n}")
+    write_json(path, description)
 
 
 # -- analysis -------------------------------------------------------------------------------
