@@ -116,6 +116,13 @@ def test_rockfrag_converge_runs_and_analyses_a_tiny_study(tmp_path, capsys):
     assert len(list((before / "runs").glob("p*"))) == 12 and not (out / "solver.time_step_safety").exists()
     study = load_study(bigger)
     step = study.varied[0]
+    # a run made before a key entered the schema (inputs without it) is the same run when the
+    # key's default is the value
+    import json
+    donor = before / "runs" / "p0000-r000" / "result.json"
+    result = json.loads(donor.read_text())
+    assert result["inputs"]["breakage"].pop("check_invariants") is False
+    donor.write_text(json.dumps(result))
     assert share_runs(study.sweep_spec(step, out / "beds"), out / step.directory, [before]) == 12
     # another base is another study: refused, naming the way out
     other = tmp_path / "other.toml"

@@ -220,9 +220,16 @@ def share_runs(spec: SweepSpec, out: Path, others: list[Path]) -> int:
     from rockfrag.runner import resolved_inputs
 
     def identity(inputs: dict) -> str:
-        """The run's resolved inputs (result.json ``inputs``) without the bed cache's folder."""
+        """The run's resolved inputs (result.json ``inputs``) without the bed cache's folder and
+        without the keys at their defaults: a key added to the schema after a run was made
+        comes with the default that keeps the former behaviour, so the run is still the same."""
         inputs = json.loads(json.dumps(inputs, default=str))
         inputs.get("bed", {}).pop("cache_dir", None)
+        for section, table in inputs.items():
+            if isinstance(table, dict):
+                for name in [n for n, value in table.items()
+                             if (key := BY_NAME.get(f"{section}.{n}")) is not None and value == key.default]:
+                    del table[name]
         return json.dumps(inputs, sort_keys=True)
 
     donors = {}
