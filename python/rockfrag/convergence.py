@@ -216,7 +216,7 @@ def share_runs(spec: SweepSpec, out: Path, others: list[Path]) -> int:
     how many. Each is copied to a temporary directory and renamed, like a finished run."""
     import shutil
 
-    from rockfrag.results import commit_run_dir, read_result, temporary_run_dir
+    from rockfrag.results import commit_run_dir, is_finished, read_result, temporary_run_dir
     from rockfrag.runner import resolved_inputs
 
     def identity(inputs: dict) -> str:
@@ -235,7 +235,7 @@ def share_runs(spec: SweepSpec, out: Path, others: list[Path]) -> int:
     donors = {}
     for other in others:
         for run_dir in sorted((other / "runs").glob("p*")):
-            if (run_dir / "result.json").is_file():
+            if is_finished(run_dir):
                 result = read_result(run_dir)
                 if result.get("status") == "complete":
                     donors.setdefault(identity(result["inputs"]), run_dir)
@@ -247,7 +247,7 @@ def share_runs(spec: SweepSpec, out: Path, others: list[Path]) -> int:
     for r in spec.runs():
         final = runs_dir / r.run_id
         donor = donors.get(identity(resolved_inputs(r.scenario)))
-        if donor is None or (final / "result.json").exists():
+        if donor is None or is_finished(final):
             continue
         tmp = temporary_run_dir(runs_dir, r.run_id)
         shutil.copytree(donor, tmp, dirs_exist_ok=True)
@@ -371,7 +371,7 @@ def analyze_convergence(out: str | os.PathLike, study: ConvergenceStudy, confide
     Returns {"values": per (setting, case, value) table, "verdicts": per (setting, case),
     "files": written paths}. Settings without finished runs are left out (noted).
     """
-    from rockfrag.analysis.pipeline import AnalysisSettings, _read_fragments, run_breakage_table
+    from rockfrag.analysis.pipeline import AnalysisSettings, read_fragments, run_breakage_table
     from rockfrag.analysis.probability import breaks, probe_estimate, wilson_interval
     from rockfrag.analysis.sweep import read_sweep
 
@@ -386,7 +386,7 @@ def analyze_convergence(out: str | os.PathLike, study: ConvergenceStudy, confide
         runs = sweep.runs.copy()
         runs["value"] = runs[v.key].astype(float) if v.key in runs else float(v.si_values[0])
         runs["breaks"] = breaks(runs)
-        frag = run_breakage_table(sweep, _read_fragments(sweep, notes), AnalysisSettings(n_bootstrap=0))
+        frag = run_breakage_table(sweep, read_fragments(sweep, notes), AnalysisSettings(n_bootstrap=0))
         runs = runs.merge(frag[["run_id", "relative_breakage", "cu"]], on="run_id", how="left")
         cases = [c for c in sweep.meta.get("swept_keys", []) if c not in (v.key, "breakage.probe")]
         groups = runs.groupby(cases, sort=True) if cases else [((), runs)]
@@ -449,9 +449,9 @@ def analyze_convergence(out: str | os.PathLike, study: ConvergenceStudy, confide
 def _write_outputs(directory: Path, values: pd.DataFrame, verdicts: pd.DataFrame,
                    study: ConvergenceStudy, notes: list[str]) -> list[Path]:
     from rockfrag.analysis.figures import save_figure
-    from rockfrag.analysis.pipeline import _write_table
+    from rockfrag.analysis.pipeline import write_table
 
-    files = _write_table(values, directory, "values") + _write_table(verdicts, directory, "verdicts")
+    files = write_table(values, directory, "values") + write_table(verdicts, directory, "verdicts")
     figures = []
     for key, g in values.groupby("setting", sort=False):
         paths = save_figure(convergence_figure(g, study.tolerance), directory / "figures", key.replace(".", "_"))

@@ -100,7 +100,7 @@ def _with_fines(fragments: pd.DataFrame, run) -> pd.DataFrame:
     return pd.concat([fragments, pd.DataFrame({"size": [0.5 * d_min], "mass": [fines]})], ignore_index=True)
 
 
-def _read_fragments(sweep: Sweep, notes: list[str]) -> dict[str, pd.DataFrame]:
+def read_fragments(sweep: Sweep, notes: list[str]) -> dict[str, pd.DataFrame]:
     """fragments.parquet of every run that has one, with its booked fines (missing ones are
     noted, not fatal)."""
     out, missing = {}, []
@@ -189,7 +189,9 @@ def passing_curves(sweep: Sweep, fragments: dict) -> tuple[pd.DataFrame, pd.Data
     return curves, grading
 
 
-def _write_table(table: pd.DataFrame, directory: Path, stem: str) -> list[Path]:
+def write_table(table: pd.DataFrame, directory: Path, stem: str) -> list[Path]:
+    """Write ``table`` as ``directory/stem.csv`` and ``.parquet``, each through a temporary file
+    renamed into place (a reader never sees half a table); returns the paths."""
     directory.mkdir(parents=True, exist_ok=True)
     paths = []
     for ext, write in (("csv", lambda t, p: t.to_csv(p, index=False)),
@@ -236,7 +238,7 @@ def analyze_sweep(sweep_dir, out_dir=None, settings: AnalysisSettings | None = N
                         "probability"]].assign(
         **fit_residuals(fit, points["sqrt_velocity_ratio"], points["size_ratio"],
                         points["broken"], points["repeats"]))
-    fragments = _read_fragments(sweep, notes)
+    fragments = read_fragments(sweep, notes)
     runs_br = run_breakage_table(sweep, fragments, settings)
     br_points = breakage_points_table(runs_br)
     curves, grading = passing_curves(sweep, fragments)
@@ -250,7 +252,7 @@ def analyze_sweep(sweep_dir, out_dir=None, settings: AnalysisSettings | None = N
 
     files: list[Path] = []
     for stem, table in tables.items():
-        files += _write_table(table, tables_dir, stem)
+        files += write_table(table, tables_dir, stem)
     best, method = fit, "Levenberg-Marquardt, P* = k sqrt(v*), binomial weights"
     if probe_fit is not None and (points["mode"] == "probe").all():
         best, method = probe_fit, ("Levenberg-Marquardt, P* = k sqrt(v*) on the probe estimator, "
