@@ -112,6 +112,24 @@ def test_probe_mode_records_energy_and_never_breaks(cache):
     assert o["end_reason"] in {"at_rest", "rebounded", "max_time"}
 
 
+@pytest.mark.parametrize("seed", [4, 5])
+def test_decided_window_ends_the_run_once_e_cum_cannot_grow(cache, seed):
+    """With solver.decided_window the run stops once E_cum has not grown for that long and the
+    block is slower than its E_min allows: earlier than the run without it, and with the E_cum
+    that run ends with (it never grew again)."""
+    scenario = rockfrag.load_scenario(DATA / "run_tiny.toml").replace({"breakage.probe": True, "solver.max_time": 0.3})
+    full = rockfrag.run(scenario, seed=seed, progress=False, cache_dir=cache)
+    short = rockfrag.run(scenario.replace({"solver.decided_window": 0.02}), seed=seed, progress=False, cache_dir=cache)
+    assert short.outcome["end_reason"] == "decided"
+    assert short.timeseries["time"].iloc[-1] < full.timeseries["time"].iloc[-1]
+    assert short.outcome["e_cum_final"] == full.outcome["e_cum_final"] > 0
+    assert short.outcome["would_break"] == full.outcome["would_break"]
+    # the window: E_cum unchanged over the last 0.02 s of the short run
+    ts = short.timeseries
+    last = ts[ts["time"] >= ts["time"].iloc[-1] - 0.02 + 1e-9]["block_e_cum"]
+    assert last.nunique() == 1
+
+
 def test_same_seed_gives_identical_files(first, tmp_path, cache):
     _, out = first
     again = tmp_path / "b"

@@ -15,6 +15,10 @@ with a later ``release_time`` enter then, and each block's fragments are followe
 - ``rebounded``: after the first contact no tracked body touches anything and each has a
   specific kinetic energy ½|v|² below its minimum specific energy E_min(size): no later
   landing can add to its cumulative energy, the outcome is decided;
+- ``decided`` (with ``solver.decided_window`` W > 0): after the first contact no tracked
+  body's E_cum has grown for W seconds and each has ½|v|² below its E_min(size). E_cum grows
+  only with loading work above E_min (spec §4), which a tracked body's own kinetic energy can
+  no longer supply; what the still-moving bed could add is what W is for (docs/results.md).
 - ``max_time``: ``solver.max_time`` reached.
 
 Several blocks are decided only once all are released; "tracked" takes each fragment's own
@@ -342,6 +346,7 @@ class _Observer:
         self.t_imp: float | None = None
         self.t_imps: dict[int, float | None] = {}
         self.series: dict[int, list[float]] = {}   # E_cum of each block's largest body per sample
+        self.grew: dict[int, float] = {}   # per block: the last sample time its E_cum grew
         self.end_reason = "max_time"
         self.energy_initial = sim.energy()
         self.lineage = Lineage()
@@ -482,6 +487,8 @@ class _Observer:
         best = (0.0, -1.0)
         for k, family in self.lineage.families.items():
             e_cum, size = self.block_e_cum(family)
+            if not self.series[k] or e_cum > self.series[k][-1]:
+                self.grew[k] = self.sim.time
             self.series[k].append(e_cum)
             p = self._probability(e_cum, size)
             if p > best[1]:
@@ -518,8 +525,14 @@ class _Observer:
         in_contact = len(contacts["pairs"]) and np.isin(contacts["pairs"], tracked_ids).any()
         # without breakage constants (steel) any rebound ends the run
         e_min = _breakage.minimum_energy(sizes[tracked], self.params) if self.params else np.inf
-        if not in_contact and (v[:, 2] > 0).all() and (0.5 * speed**2 < e_min).all():
+        slow = (0.5 * speed**2 < e_min).all()
+        if not in_contact and (v[:, 2] > 0).all() and slow:
             self.end_reason = "rebounded"
+            return True
+        window = s["solver.decided_window"]
+        if window > 0 and slow and self.sim.time - self.t_imp >= window - 0.5 * self.sim.dt and \
+                all(self.sim.time - t >= window - 0.5 * self.sim.dt for t in self.grew.values()):
+            self.end_reason = "decided"
             return True
         return False
 

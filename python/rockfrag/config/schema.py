@@ -209,6 +209,9 @@ KEYS: tuple[Key, ...] = (
         "(end_reason max_time)", POSITIVE),
     Key("solver", "rest_speed", float, 0.05, "m/s", "the block and its large fragments are at rest "
         "when all are slower than this", POSITIVE),
+    Key("solver", "decided_window", float, 0.0, "s", "end the run (end_reason decided) once, after "
+        "the first contact, no tracked body's E_cum has grown for this long and each has ½|v|² below "
+        "its E_min (0: off)", NON_NEGATIVE),
     Key("solver", "tracked_fraction", float, 0.2, "-", "fragments at least this fraction of "
         "block.size count for the end conditions", UNIT_OPEN_CLOSED),
     Key("solver", "threads", int, 0, "-", "engine threads of a run (0: all cores; every sweep worker "
