@@ -76,3 +76,30 @@ def test_cli_report_and_missing_files(tmp_path, capsys):
     assert "timeseries.parquet" in capsys.readouterr().err
     with pytest.raises(ValueError, match="timeseries.parquet"):
         load_run(run)
+
+
+def _snapshot(time, force):
+    return pd.DataFrame({"time": [time] * 2, "body_a": [0, 1], "body_b": [1, -1],
+                         "xa": [0.0, 0.1], "ya": [0.0] * 2, "za": [0.5, 0.4],
+                         "xb": [0.1, 0.1], "yb": [0.0] * 2, "zb": [0.4, 0.0],
+                         "px": [0.05, 0.1], "py": [0.0] * 2, "pz": [0.45, 0.0],
+                         "normal_force": [force, 0.5 * force], "tangential_force": [0.0, 0.0]})
+
+
+def test_force_chain_sequence_from_first_contact_to_quasi_static(tmp_path):
+    from rockfrag.analysis.force_chains import sequence_snapshots
+
+    times = np.arange(1, 11) * 0.002                     # 2 ... 20 ms
+    forces = np.exp(-((times - 0.008) / 0.003) ** 2) * 1e5 + 1e3   # peak at 8 ms
+    snaps = [(k, _snapshot(t, f)) for k, (t, f) in enumerate(zip(times, forces))]
+    chosen = sequence_snapshots(snaps, t_imp=0.0035, count=4)
+    assert [round(t["time"].iloc[0], 4) for _, t in chosen] == [0.004, 0.008, 0.014, 0.02]
+    assert len(sequence_snapshots(snaps[:3], t_imp=0.0)) == 3      # fewer than asked: all of them
+    with pytest.raises(ValueError, match="at least 3"):
+        sequence_snapshots(snaps, 0.0, count=2)
+    # the run report draws the sequence, one force scale for every panel
+    run = _run_dir(tmp_path / "run")
+    for k, table in snaps:
+        table.to_parquet(run / f"contacts_{k}.parquet")
+    write_run_report(run)
+    assert (run / "figures" / "force_chain_sequence.png").stat().st_size > 1000

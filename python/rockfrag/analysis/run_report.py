@@ -19,7 +19,9 @@ from matplotlib.figure import Figure
 import rockfrag
 from rockfrag._files import write_atomic
 from rockfrag.analysis.figures import save_figure
-from rockfrag.analysis.force_chains import force_chain_figure, strongest_snapshot
+from rockfrag.analysis.force_chains import (force_chain_figure, force_chain_sequence_figure, read_snapshot,
+                                           sequence_snapshots, strongest_snapshot)
+from rockfrag.analysis.sweep import contact_snapshots
 from rockfrag.analysis.report import _CSS, _img, _json_block, _table
 from rockfrag.analysis.sizes import grading_statistics, passing_curve
 
@@ -170,6 +172,12 @@ def write_run_report(run_dir, out=None, plane: str = "xz") -> Path:
         title = f"Contact force chains at t = {contacts['time'].iloc[0] * 1e3:.2f} ms (snapshot {k})"
         fig = force_chain_figure(contacts, plane=plane, title=title)
         figures.append((title, save_figure(fig, fig_dir, "force_chains")[0]))
+        sequence = sequence_snapshots([(k, read_snapshot(p)) for k, p in contact_snapshots(run.path)],
+                                      run.outcome.get("t_imp"))
+        if len(sequence) >= 3:
+            title = "Force chains from first contact to quasi-static (one force scale)"
+            figures.append((title, save_figure(force_chain_sequence_figure(sequence, plane=plane), fig_dir,
+                                               "force_chain_sequence")[0]))
     fragments = run.fragments.sort_values("size", ascending=False)
     grading = grading_statistics(*passing_curve(fragments["size"], fragments["mass"]))
     energy = pd.DataFrame({"term": list(run.result.get("energy", {})),
