@@ -12,6 +12,7 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import math
 import os
 import warnings
 import zipfile
@@ -188,7 +189,8 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
                 wall_material: Material | None = None, gravity: float = 9.81,
                 rock_params: dict | None = None, settings: dict | None = None,
                 cache_dir: str | os.PathLike | None = None,
-                progress: Callable[[dict], None] | None = None) -> Bed:
+                progress: Callable[[dict], None] | None = None,
+                tile: tuple[int, int] | None = None) -> Bed:
     """Deposit ``count`` rocks of size ``particle_size`` (m) in a ``length`` x ``width`` box.
 
     Parameters
@@ -221,11 +223,22 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
         Called with a dict (stage, stiffness_scale, time, steps, kinetic_ratio, max_speed, drift_speed,
         rocks, asleep, fixed)
         every ``check_every`` steps; raising in it aborts the deposition.
+    tile : (nx, ny), optional
+        Make the bed by mirror tiling (``rockfrag_core::scenario::tile_bed``): deposit a cell of
+        ``length/nx`` x ``width/ny`` with ``ceil(count / (nx·ny))`` rocks (cached on its own, as
+        any bed of those inputs), repeat it nx x ny times by mirror images across its side walls,
+        then relax and hold the whole bed with ``settings``. The bed has ``nx·ny`` times the cell's
+        rocks; its ``stages`` are the cell's (``"part": "cell"``) then the tiled bed's
+        (``"part": "tiled"``). None (default): one deposition of the whole bed.
 
     Returns
     -------
     Bed
     """
+    if tile is not None:
+        return _tiled_bed(count, particle_size, length, width, material, seed, wall_material=wall_material,
+                          gravity=gravity, rock_params=rock_params, settings=settings, cache_dir=cache_dir,
+                          progress=progress, tile=tile)
     material = material if material is not None else Material.ore()
     if wall_material is None:
         wall_material = Material.steel().replace(stiffness_scale=material.stiffness_scale)
@@ -234,35 +247,72 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
               "wall_material": wall_material.as_dict(), "gravity": float(gravity),
               "rock_params": _resolved("rock_params", ROCK_DEFAULTS, rock_params),
               "settings": _resolved("settings", DEPOSIT_DEFAULTS, settings), "seed": int(seed)}
+    return _cached(inputs, cache_dir, lambda: _core.deposit_bed(
+        int(count), float(particle_size), float(length), float(width), material, wall_material, float(gravity),
+        int(seed), inputs["rock_params"], inputs["settings"], progress))
+
+
+def _cached(inputs: dict, cache_dir, make: Callable[[], dict], stages: Callable[[list], list] = list) -> Bed:
+    """The bed of ``inputs`` from ``cache_dir`` if kept there, else made by ``make()`` (the dict of
+    ``_core.deposit_bed``, its stages passed through ``stages``) and kept."""
     path = Path(cache_dir) / f"bed-{bed_cache_key(inputs)}.npz" if cache_dir is not None else None
     if path is not None and path.exists():
         try:
             bed = Bed.load(path)
         except BedFileError as err:
             warnings.warn(f"bed cache: {err}; depositing the bed again (the file will be replaced)",
-                          stacklevel=2)
+                          stacklevel=3)
         else:
             if bed.inputs == json.loads(json.dumps(inputs)):
                 return bed
-    raw = _core.deposit_bed(int(count), float(particle_size), float(length), float(width), material,
-                            wall_material, float(gravity), int(seed), inputs["rock_params"],
-                            inputs["settings"], progress)
+    raw = make()
     bed = Bed(vertices=raw["vertices"], positions=raw["positions"], orientations=raw["orientations"],
               height=raw["height"], packing_fraction=raw["packing_fraction"], inputs=inputs,
-              stages=raw["stages"])
+              stages=stages(raw["stages"]))
     if not raw["held"]:
-        moved = max(s["displacement"] for s in raw["stages"] if s["stage"] == "hold") / float(particle_size)
+        moved = max(s["displacement"] for s in raw["stages"] if s["stage"] == "hold") / float(inputs["particle_size"])
         warnings.warn(f"bed deposition: the settled bed did not hold still undamped (a rock moved {moved:.3g} d "
                       f"in deposit.hold_time = {inputs['settings']['hold_time']} s, more than "
                       f"deposit.hold_displacement = {inputs['settings']['hold_displacement']} d); it is used as "
-                      "it is", stacklevel=2)
+                      "it is", stacklevel=3)
     if path is not None:
         try:
             bed.save(path)
         except OSError as err:     # a full or read-only cache costs a deposition next time, not this run
             warnings.warn(f"bed cache: could not write {path} ({err}); the bed is used without being kept",
-                          stacklevel=2)
+                          stacklevel=3)
     return bed
+
+
+def _tiled_bed(count: int, particle_size: float, length: float, width: float, material: Material | None,
+               seed: int, *, wall_material, gravity, rock_params, settings, cache_dir, progress,
+               tile: tuple[int, int]) -> Bed:
+    """:func:`deposit_bed` with ``tile``: the cell deposited (or loaded), mirrored, relaxed, held."""
+    nx, ny = _tile_counts(tile)
+    cell = deposit_bed(math.ceil(count / (nx * ny)), particle_size, length / nx, width / ny, material, seed,
+                       wall_material=wall_material, gravity=gravity, rock_params=rock_params,
+                       settings=settings, cache_dir=cache_dir, progress=progress)
+    inputs = {**cell.inputs, "count": int(count), "length": float(length), "width": float(width),
+              "tile": [nx, ny]}
+
+    def make() -> dict:
+        return _core.tile_bed(cell.inputs, cell.material, cell.wall_material,
+                              [np.ascontiguousarray(v, dtype=np.float64) for v in cell.vertices],
+                              np.ascontiguousarray(cell.positions, dtype=np.float64),
+                              np.ascontiguousarray(cell.orientations, dtype=np.float64), [nx, ny], progress)
+
+    def stages(tiled: list) -> list:
+        return [{**s, "part": "cell"} for s in cell.stages] + [{**s, "part": "tiled"} for s in tiled]
+    return _cached(inputs, cache_dir, make, stages)
+
+
+def _tile_counts(tile) -> tuple[int, int]:
+    """``tile`` as (nx, ny), each a whole number >= 1; ValueError naming ``bed.tile`` otherwise."""
+    ok = (isinstance(tile, (list, tuple)) and len(tile) == 2
+          and all(isinstance(n, (int, np.integer)) and not isinstance(n, bool) and n >= 1 for n in tile))
+    if not ok:
+        raise ValueError(f"bed.tile = {tile!r} is not allowed: must be [nx, ny], two whole numbers >= 1")
+    return int(tile[0]), int(tile[1])
 
 
 __all__ = ["Bed", "BedFileError", "deposit_bed", "bed_cache_key", "BED_FORMAT_VERSION", "DEPOSIT_DEFAULTS"]

@@ -136,7 +136,8 @@ def deposit(scenario: Scenario, cache_dir: str | os.PathLike | None = None, prog
     return deposit_bed(scenario["bed.count"], scenario["bed.particle_size"], scenario["bed.length"],
                        scenario["bed.width"], rock_material(scenario), bed_seed(scenario),
                        wall_material=wall_material(scenario), gravity=scenario["drop.gravity"],
-                       rock_params=rock_params(scenario, "bed"), cache_dir=cache, progress=progress)
+                       rock_params=rock_params(scenario, "bed"), cache_dir=cache, progress=progress,
+                       tile=scenario["bed.tile"])
 
 
 def resolved_inputs(scenario: Scenario) -> dict:

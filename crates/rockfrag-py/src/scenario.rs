@@ -6,7 +6,11 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rockfrag_core::geometry::RockParams;
-use rockfrag_core::scenario::{deposit_bed as core_deposit_bed, BedSpec, DepositProgress, DepositSettings};
+use crate::geometry::vec3_rows;
+use crate::simulation::quaternion;
+use numpy::PyReadonlyArray2;
+use rockfrag_core::geometry::ConvexPolyhedron;
+use rockfrag_core::scenario::{deposit_bed as core_deposit_bed, tile_bed as core_tile_bed, Bed, BedRock, BedSpec, Deposit, DepositProgress, DepositSettings, Progress};
 
 /// Set the `f64` fields named in `fields` from `overrides` (a value of None keeps the
 /// default); an unknown key is a ValueError that lists the allowed ones.
@@ -114,28 +118,10 @@ fn progress_dict<'py>(py: Python<'py>, p: &DepositProgress) -> PyResult<Bound<'p
     Ok(d)
 }
 
-/// Deposit a rock bed (spec §1.2) and return it as a dict of arrays: vertices (list of (n_i, 3)
-/// body-frame arrays), positions (N, 3), orientations (N, 4) as (w, x, y, z), height,
-/// packing_fraction, stages (list of dicts). The GIL is released while the engine runs;
-/// `progress(dict)` is called every `check_every` steps and Ctrl-C aborts.
-#[pyfunction]
-#[pyo3(signature = (count, particle_size, length, width, material, wall_material, gravity, seed, rock_params, settings, progress = None))]
+/// The bed spec of a deposition from the Python arguments.
 #[allow(clippy::too_many_arguments)]
-fn deposit_bed<'py>(
-    py: Python<'py>,
-    count: usize,
-    particle_size: f64,
-    length: f64,
-    width: f64,
-    material: &PyMaterial,
-    wall_material: &PyMaterial,
-    gravity: f64,
-    seed: u64,
-    rock_params: &Bound<'py, PyDict>,
-    settings: &Bound<'py, PyDict>,
-    progress: Option<Py<PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let spec = BedSpec {
+fn bed_spec(count: usize, particle_size: f64, length: f64, width: f64, material: &PyMaterial, wall_material: &PyMaterial, gravity: f64, seed: u64, rock_params: &Bound<'_, PyDict>) -> PyResult<BedSpec> {
+    Ok(BedSpec {
         count,
         particle_size,
         length,
@@ -145,8 +131,12 @@ fn deposit_bed<'py>(
         rock: rock_params_from(rock_params)?,
         gravity,
         seed,
-    };
-    let settings = deposit_settings(settings)?;
+    })
+}
+
+/// Run `work` with the GIL released, calling `progress(dict)` with each report (Ctrl-C
+/// aborts); an exception raised by `progress` is re-raised as it was.
+fn with_progress(py: Python<'_>, progress: Option<Py<PyAny>>, work: impl FnOnce(Progress) -> Result<Deposit, String> + Send) -> PyResult<Deposit> {
     let mut callback_error: Option<PyErr> = None;
     let result = py.detach(|| {
         let mut report = |p: &DepositProgress| -> Result<(), String> {
@@ -162,12 +152,16 @@ fn deposit_bed<'py>(
                 })
             })
         };
-        core_deposit_bed(&spec, &settings, &mut report)
+        work(&mut report)
     });
-    let deposit = match (result, callback_error) {
-        (Err(_), Some(err)) => return Err(err),
-        (result, _) => result.map_err(value_error)?,
-    };
+    match (result, callback_error) {
+        (Err(_), Some(err)) => Err(err),
+        (result, _) => result.map_err(value_error),
+    }
+}
+
+/// A deposition as the dict the Python `Bed` is made from (see `deposit_bed`).
+fn deposit_dict<'py>(py: Python<'py>, deposit: &Deposit) -> PyResult<Bound<'py, PyDict>> {
     let bed = &deposit.bed;
     let d = PyDict::new(py);
     let vertices: Vec<Bound<'py, PyArray2<f64>>> = bed
@@ -204,6 +198,81 @@ fn deposit_bed<'py>(
     Ok(d)
 }
 
+/// Deposit a rock bed (spec §1.2) and return it as a dict of arrays: vertices (list of (n_i, 3)
+/// body-frame arrays), positions (N, 3), orientations (N, 4) as (w, x, y, z), height,
+/// packing_fraction, stages (list of dicts), held. The GIL is released while the engine runs;
+/// `progress(dict)` is called every `check_every` steps and Ctrl-C aborts.
+#[pyfunction]
+#[pyo3(signature = (count, particle_size, length, width, material, wall_material, gravity, seed, rock_params, settings, progress = None))]
+#[allow(clippy::too_many_arguments)]
+fn deposit_bed<'py>(
+    py: Python<'py>,
+    count: usize,
+    particle_size: f64,
+    length: f64,
+    width: f64,
+    material: &PyMaterial,
+    wall_material: &PyMaterial,
+    gravity: f64,
+    seed: u64,
+    rock_params: &Bound<'py, PyDict>,
+    settings: &Bound<'py, PyDict>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let spec = bed_spec(count, particle_size, length, width, material, wall_material, gravity, seed, rock_params)?;
+    let settings = deposit_settings(settings)?;
+    let deposit = with_progress(py, progress, |report| core_deposit_bed(&spec, &settings, report))?;
+    deposit_dict(py, &deposit)
+}
+
+/// Tile a deposited cell `tiles` = [nx, ny] times by mirror images across its side walls, relax
+/// and hold it (`rockfrag_core::scenario::tile_bed`). The cell is given by `inputs`, the dict of
+/// what it was deposited from (the Python `Bed.inputs`: count, particle_size, length, width,
+/// gravity, seed, rock_params, settings), its materials, and its arrays (`vertices`: list of
+/// (n_i, 3) body-frame arrays, `positions` (N, 3), `orientations` (N, 4) as (w, x, y, z)).
+/// Returns the dict of `deposit_bed` for the tiled bed (its stages: the relax and the holds).
+#[pyfunction]
+#[pyo3(signature = (inputs, material, wall_material, vertices, positions, orientations, tiles, progress = None))]
+#[allow(clippy::too_many_arguments)]
+fn tile_bed<'py>(
+    py: Python<'py>,
+    inputs: &Bound<'py, PyDict>,
+    material: &PyMaterial,
+    wall_material: &PyMaterial,
+    vertices: Vec<PyReadonlyArray2<'py, f64>>,
+    positions: PyReadonlyArray2<'py, f64>,
+    orientations: PyReadonlyArray2<'py, f64>,
+    tiles: [usize; 2],
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let item = |key: &str| inputs.get_item(key)?.ok_or_else(|| PyValueError::new_err(format!("the cell's inputs have no {key}")));
+    let (length, width, particle_size): (f64, f64, f64) = (item("length")?.extract()?, item("width")?.extract()?, item("particle_size")?.extract()?);
+    let rock_params = item("rock_params")?;
+    let spec = bed_spec(item("count")?.extract()?, particle_size, length, width, material, wall_material, item("gravity")?.extract()?, item("seed")?.extract()?, rock_params.cast()?)?;
+    let settings = deposit_settings(item("settings")?.cast()?)?;
+    let (positions, orientations) = (vec3_rows("positions", &positions)?, orientations.as_array());
+    if vertices.len() != positions.len() || orientations.shape() != [positions.len(), 4] {
+        return Err(PyValueError::new_err(format!(
+            "the cell's arrays do not fit together: {} vertex arrays, positions ({}, 3), orientations {:?}",
+            vertices.len(),
+            positions.len(),
+            orientations.shape()
+        )));
+    }
+    let rocks = vertices
+        .iter()
+        .zip(positions)
+        .zip(orientations.rows())
+        .map(|((v, position), q)| {
+            let shape = ConvexPolyhedron::from_points(&vec3_rows("vertices", v)?).map_err(value_error)?;
+            Ok(BedRock { shape, position, orientation: quaternion([q[0], q[1], q[2], q[3]], "orientation")? })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let cell = Bed { length, width, particle_size, rocks };
+    let deposit = with_progress(py, progress, |report| core_tile_bed(&spec, &cell, tiles, &settings, report))?;
+    deposit_dict(py, &deposit)
+}
+
 /// The default deposition settings as a dict (one source of truth for the Python side).
 #[pyfunction]
 fn deposit_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
@@ -229,8 +298,9 @@ fn deposit_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     Ok(d)
 }
 
-/// Add `deposit_bed` and `deposit_defaults` to `rockfrag._core`.
+/// Add `deposit_bed`, `tile_bed` and `deposit_defaults` to `rockfrag._core`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(deposit_bed, m)?)?;
+    m.add_function(wrap_pyfunction!(tile_bed, m)?)?;
     m.add_function(wrap_pyfunction!(deposit_defaults, m)?)
 }

@@ -89,7 +89,8 @@ class Key:
         """What values are allowed, for error messages and the docs."""
         kind = {float: "a number", int: "an integer", bool: "true or false", str: "a string"}[self.kind]
         if self.length is not None:
-            return f"a list of {self.length} numbers" + (f", each {self.range.text()}" if self.range else "")
+            items = "integers" if self.kind is int else "numbers"
+            return f"a list of {self.length} {items}" + (f", each {self.range.text()}" if self.range else "")
         if self.choices is not None:
             return "one of " + ", ".join(f'"{c}"' for c in self.choices)
         if self.range is not None:
@@ -163,6 +164,11 @@ KEYS: tuple[Key, ...] = (
     Key("bed", "layer_height", float, None, "m", "bed thickness that sets N = ceil(0.6·L·W·H / (π d³/6)) "
         "(packing fraction 0.6 assumed; default 3·bed.particle_size; not with bed.count)", POSITIVE,
         nullable=True),
+    Key("bed", "tile", int, None, "-", "[nx, ny]: make the bed by mirror tiling: deposit a cell "
+        "bed.length/nx × bed.width/ny with ceil(bed.count/(nx·ny)) rocks, repeat it nx × ny times by "
+        "mirror images across its side walls, relax and hold the whole (docs/scenarios.md, \"Beds of the study's size\"; default: one "
+        "deposition of the whole bed)", Range(1, 1000), nullable=True, sweepable=False, length=2,
+        recorded_when_given=True),
     *_shape_keys("bed", "bed rocks"),
     Key("bed", "seed", int, None, "-", "bed seed (default: derived from the run seed; in a sweep from "
         "the sweep seed and the repeat, so all grid points of a repeat share a bed)",

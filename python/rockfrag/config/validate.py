@@ -139,7 +139,7 @@ def check_blocks(tables) -> tuple[list[dict], list[str]]:
 
 def _check_entry(key: Key, value, sweep: bool) -> list[str]:
     """Problems of one entry: a single value or, in a sweep file, a list of values."""
-    if not isinstance(value, list):
+    if not isinstance(value, list) or key.length is not None:
         problem = check_value(key, value)
         return [problem] if problem else []
     if not sweep:
@@ -231,6 +231,11 @@ def check_combination(values: dict, where: str = "") -> list[str]:
         problems.append(f"block.volume = {show(values['block.volume'])}: not allowed together with "
                         f"block.size = {show(values['block.size'])}; give one of them")
     block, d = out["block.size"], out["bed.particle_size"]
+    if out["bed.tile"] is not None and out["ground.type"] == "bed":
+        for name, n in zip(("bed.length", "bed.width"), out["bed.tile"]):
+            if out[name] / n < 2.0 * d:
+                problems.append(f"bed.tile = {show(out['bed.tile'])}: the cell's {name}/{n} = {out[name] / n:g} m "
+                                f"must be >= 2·bed.particle_size = {2.0 * d:g} m; tile less, or give a larger {name}")
     entries = values.get("blocks")
     if out["ground.type"] == "bed" and entries is None:
         for name in ("bed.length", "bed.width"):

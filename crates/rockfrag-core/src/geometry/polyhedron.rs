@@ -158,6 +158,19 @@ impl ConvexPolyhedron {
         ConvexPolyhedron::from_parts(vertices, self.faces.clone(), normals, offsets)
     }
 
+    /// The mirror image across the plane through the origin with unit normal `n`:
+    /// x' = x − 2 (n·x) n (a Householder reflection, det = −1). The image of a convex polyhedron
+    /// is convex with the same volume and inertia moments; the reflection reverses orientation,
+    /// so each face loop is reversed to stay counter-clockwise seen from outside. For n a
+    /// coordinate axis the vertices are mirrored exactly (one sign flips).
+    pub fn mirrored(&self, n: Vec3) -> ConvexPolyhedron {
+        let reflect = |x: Vec3| x - 2.0 * n.dot(x) * n;
+        let vertices = self.vertices.iter().map(|&v| reflect(v)).collect();
+        let faces = self.faces.iter().map(|f| f.iter().rev().copied().collect()).collect();
+        let normals = self.normals.iter().map(|&m| reflect(m)).collect();
+        ConvexPolyhedron::from_parts(vertices, faces, normals, self.offsets.clone())
+    }
+
     /// The polyhedron translated: x' = x + t.
     pub fn translated(&self, translation: Vec3) -> ConvexPolyhedron {
         self.transformed(Rot3::IDENTITY, translation)

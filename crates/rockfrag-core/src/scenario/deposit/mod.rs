@@ -59,7 +59,8 @@
 //!
 //! One file per stage, in the order they run: [`start`] (the lattice), [`pour`] (the waves),
 //! [`settle`] (settle and relax: damped until at rest), [`stiffen`] (the ramp), [`hold`] (the
-//! undamped test); [`stage`] steps a world until a stage's condition holds, judged by [`rest`];
+//! undamped test), [`tile`] (a cell's mirror images side by side, relaxed and held: beds larger
+//! than a pour can afford); [`stage`] steps a world until a stage's condition holds, judged by [`rest`];
 //! [`world`] builds the deposition's world; [`settings`] and [`reports`] are what goes in and out.
 mod hold;
 mod pour;
@@ -70,10 +71,12 @@ mod settle;
 mod stage;
 mod start;
 mod stiffen;
+mod tile;
 mod world;
 
 pub use reports::{Deposit, DepositProgress, Progress, StageReport};
 pub use settings::{BedSpec, DepositSettings};
+pub use tile::{is_mirror_image, mirror_tiles, tile_bed, tiled_spec, MAX_TILES};
 
 use super::bed::Bed;
 use hold::hold;

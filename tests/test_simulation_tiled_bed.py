@@ -1,0 +1,114 @@
+"""bed.tile: a bed made of a deposited cell's mirror images keeps the cell's rocks, meets at its
+seams without deeper overlaps than the cell's own contacts, is at rest by the default criteria,
+and is cached; bad tile counts are named."""
+import numpy as np
+import pytest
+
+import rockfrag
+from rockfrag.bed import DEPOSIT_DEFAULTS
+from rockfrag.config import ConfigError, load_scenario
+from rockfrag.geometry import ConvexPolyhedron
+
+SOFT_ORE = rockfrag.Material.ore().replace(stiffness_scale=0.01)
+#: 2 x 2 cells of 24 rocks in 1 m x 1 m (the cell of tests/test_simulation_bed.py).
+TILED = dict(count=96, particle_size=0.2, length=2.0, width=2.0, material=SOFT_ORE, seed=3)
+
+
+@pytest.fixture(scope="module")
+def beds(tmp_path_factory):
+    cache = tmp_path_factory.mktemp("beds")
+    tiled = rockfrag.deposit_bed(**TILED, cache_dir=cache, tile=(2, 2))
+    cell = rockfrag.deposit_bed(24, 0.2, 1.0, 1.0, SOFT_ORE, 3, cache_dir=cache)
+    return tiled, cell, cache
+
+
+def _invariants(vertices):
+    """Volume-free shape invariants under rotations and reflections: sorted vertex distances from
+    the centroid (the body frame's origin) and the sorted principal moments of the vertex cloud."""
+    radii = np.sort(np.linalg.norm(vertices, axis=1))
+    moments = np.sort(np.linalg.eigvalsh(vertices.T @ vertices))
+    return radii, moments
+
+
+def test_the_tiled_bed_holds_the_cells_rocks_mirrored(beds):
+    tiled, cell, cache = beds
+    assert cell.count == 24 and tiled.count == 4 * 24
+    assert (tiled.length, tiled.width) == (2.0, 2.0) and tiled.inputs["tile"] == [2, 2]
+    # The cell is cached on its own, as any bed of its inputs; the tiled bed beside it.
+    assert len(list(cache.glob("bed-*.npz"))) == 2
+    for t in range(4):
+        for k in range(24):
+            mine, theirs = tiled.vertices[t * 24 + k], cell.vertices[k]
+            assert mine.shape == theirs.shape
+            for a, b in zip(_invariants(mine), _invariants(theirs)):
+                np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-13)
+            volume = ConvexPolyhedron.from_points(mine).volume
+            assert volume == pytest.approx(ConvexPolyhedron.from_points(theirs).volume, rel=1e-12)
+    # Tile (1, 1) is the cell moved by (+0.5, +0.5) m; tile (0, 0) its image through both walls.
+    # The relax moves the rocks by no more than the seams' settling (a few mm here).
+    moved = tiled.positions[3 * 24:] - (cell.positions + [0.5, 0.5, 0.0])
+    mirrored = tiled.positions[:24] - cell.positions * [-1, -1, 1] - [-0.5, -0.5, 0.0]
+    assert np.abs(moved).max() < 0.02 * 0.2 and np.abs(mirrored).max() < 0.02 * 0.2
+
+
+def _contacts(bed):
+    sim = rockfrag.Simulation()
+    ids = sim.add_bed(bed)
+    sim.step(1)
+    c = sim.contacts()
+    bodies = c["walls"] < 0
+    return {int(i): k for k, i in enumerate(ids)}, c["pairs"][bodies], c["overlaps"][bodies]
+
+
+def test_the_seams_overlap_no_deeper_than_the_cells_own_contacts(beds):
+    tiled, cell, _ = beds
+    _, _, cell_overlaps = _contacts(cell)
+    index, pairs, overlaps = _contacts(tiled)
+    tile_of = np.array([index[int(a)] // 24 for a in pairs[:, 0]]), np.array([index[int(b)] // 24 for b in pairs[:, 1]])
+    seam = tile_of[0] != tile_of[1]
+    assert seam.sum() >= 4, "rocks touch their images across the seams"
+    print(f"seam contacts {seam.sum()}, deepest {overlaps[seam].max():.3e} m; cell's deepest {cell_overlaps.max():.3e} m")
+    assert overlaps[seam].max() <= cell_overlaps.max()
+
+
+def test_the_tiled_bed_is_at_rest_by_the_default_criteria(beds):
+    tiled = beds[0]
+    parts = [s["part"] for s in tiled.stages]
+    assert parts == sorted(parts) and set(parts) == {"cell", "tiled"}      # the cell's stages, then the tiling's
+    stages = [s for s in tiled.stages if s["part"] == "tiled"]
+    assert stages[0]["stage"] == "relax" and stages[-1]["stage"] == "hold"
+    relaxed = [s for s in stages if s["stage"] == "relax"][-1]
+    assert relaxed["kinetic_ratio"] <= DEPOSIT_DEFAULTS["kinetic_tolerance"]
+    assert relaxed["drift_speed"] <= DEPOSIT_DEFAULTS["max_speed"]
+    assert stages[-1]["displacement"] <= DEPOSIT_DEFAULTS["hold_displacement"] * 0.2
+    # Loaded again, it stays where it was, up to the hold's creep.
+    sim = rockfrag.Simulation()
+    sim.add_bed(tiled)
+    sim.run(0.05)
+    assert np.abs(sim.positions - tiled.positions).max() < DEPOSIT_DEFAULTS["hold_displacement"] * 0.2
+
+
+def test_the_cache_returns_the_tiled_bed(beds):
+    tiled, _, cache = beds
+    calls = []
+    again = rockfrag.deposit_bed(**TILED, cache_dir=cache, tile=(2, 2), progress=calls.append)
+    assert calls == [] and np.array_equal(again.positions, tiled.positions)
+
+
+@pytest.mark.parametrize("tile", [(0, 2), (2,), (2.0, 2), "2x2"])
+def test_bad_tile_counts_are_named(tile):
+    with pytest.raises(ValueError, match=r"bed\.tile = .*two whole numbers >= 1"):
+        rockfrag.deposit_bed(**TILED, tile=tile)
+
+
+def test_the_scenario_key_is_checked(tmp_path):
+    def scenario(tile: str):
+        path = tmp_path / "s.toml"
+        path.write_text(f"[bed]\nlength = 2.0\nlayer_height = 0.4\ntile = {tile}\n[block]\nsize = 0.4\n")
+        return load_scenario(path)
+    assert scenario("[2, 2]")["bed.tile"] == [2, 2]
+    with pytest.raises(ConfigError, match=r"bed\.tile = \[2, 0\]: must be a list of 2 integers, each in \[1, 1000\]"):
+        scenario("[2, 0]")
+    with pytest.raises(ConfigError, match=r"bed\.tile = \[20, 2\]: the cell's bed\.length/20 = 0\.1 m must be >= "
+                                          r"2·bed\.particle_size = 0\.4 m"):
+        scenario("[20, 2]")
