@@ -46,6 +46,9 @@ def _parse(argv):
     p.add_argument("--no-sleep", action="store_true", help="integrate every body every step "
                    "(default: the engine's sleeping of bodies at rest is on)")
     p.add_argument("--cache-dir", default=str(ROOT / ".cache" / "beds"), help="settled bed cache")
+    p.add_argument("--state-out", default=None,
+                   help="write the end state (positions, orientations, velocities, angular velocities, energy) "
+                        "to this .npz file, for comparing two builds bit for bit")
     p.add_argument("--bed-settings", type=json.loads, default={},
                    help="JSON object of deposition settings replacing the defaults of rockfrag.deposit_bed "
                         "(e.g. '{\"max_speed\": 0.1}'); a bad key or value is named in the error")
@@ -115,6 +118,10 @@ def main(argv=None) -> int:
     print("per step: " + ", ".join(f"{k} {1e6 * v:.1f} us" for k, v in phases.items()))
     print(f"block at z = {block_z:.4f} m, vz = {block_vz:.3f} m/s; contacts {len(sim.contacts()['overlaps'])}; "
           f"energy total {e['total']:.6e} J")
+    if args.state_out:
+        np.savez(args.state_out, positions=sim.positions, orientations=sim.orientations, velocities=sim.velocities,
+                 angular_velocities=sim.angular_velocities, energy=np.array([e[k] for k in sorted(e)]),
+                 energy_keys=np.array(sorted(e)))
     print(json.dumps({"bodies": bodies, "steps": steps, "threads": args.threads, "wall_s": wall, "cpu_s": cpu,
                       "particle_steps_per_s": rate, "dt": sim.dt, "duration": args.duration,
                       "stiffness_scale": args.stiffness_scale, "sleep": not args.no_sleep,

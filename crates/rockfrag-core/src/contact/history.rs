@@ -1,7 +1,8 @@
 //! Contact history: the persistent state of one candidate pair, kept from step to step and
 //! carried over when the broad phase rebuilds its list (keyed by body ids, so adding or
 //! removing bodies never disturbs the other pairs).
-use super::narrow_phase::{ContactGeometry, PairCache};
+use super::contact_geometry::ContactGeometry;
+use super::pair_cache::PairCache;
 use super::normal_law::NormalHistory;
 use crate::math::Vec3;
 

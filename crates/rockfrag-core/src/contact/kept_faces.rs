@@ -1,5 +1,5 @@
 //! The two faces of a touching pair's contact point (the reference face and the incident face
-//! it clips, see `polyhedron_contact`), kept in the pair with the points they are computed
+//! it clips, see `contact_point`), kept in the pair with the points they are computed
 //! from, so that while the pair keeps the same two faces its contact point reads nothing of
 //! the shapes (on a bed of thousands of shapes each read of a face loop and its vertices is a
 //! cache miss). Faces of up to [`KEPT_LOOP`] vertices are kept (every face of a default rock

@@ -1,45 +1,38 @@
-//! A pair's facet (touching, or apart since it was) kept from step to step with a
-//! certificate, so that while the two bodies barely move relative to each other the overlap
-//! is computed from a few vectors kept in the pair, without the feature walk's reads of the two
-//! shapes (scattered over a bed of thousands of shapes, each a cache miss).
+//! Stage 1 of a polyhedron pair: the pair's facet (touching, or apart since it was) kept from
+//! step to step with a certificate, so that while the two bodies barely move relative to each
+//! other the overlap is computed from a few vectors kept in the pair, without the feature
+//! walk's reads of the two shapes (scattered over a bed of thousands of shapes, each a cache
+//! miss).
 //!
-//! The walk settles on a facet F whose overlap o_F is below that of every neighbour i (by
-//! o_i − o_F) at the relative pose (R₀, t₀) of b in a's frame. At a later pose (R, t), with
-//! ρ = ‖R − R₀‖ (Frobenius, which bounds the turn of any vector by ρ times its length) and
-//! τ = |t − t₀|, each facet's overlap has changed by at most τ + k ρ, k its rate (below). So if
-//! (k_i + k_F) ρ + 2τ < o_i − o_F for every neighbour, F is still below them, and a walk from
-//! F would stop at F at once: the kept facet is the walk's, and its overlap is computed by the
-//! walk's own formulas (`PairFrame::face_a_at`, `PairFrame::face_b_at`,
-//! `feature_walk::edge_pair`) from the kept vectors, bit for bit the walk's. Kept as
-//! one margin m = min_i (o_i − o_F) and one rate K = max_i k_i + k_F, the test is
-//! K ρ + 2τ < m. It also requires ρ below [`MAX_TURN`] and τ below [`MAX_SHIFT`] R_b (the
-//! rates use these caps), ρ below the turn at which an edge-pair test among F and its
-//! neighbours could change its outcome (a neighbour becoming a facet, or F ceasing to be one)
-//! and below the sine of the angle of each edge pair among them (so their axes turn
-//! continuously), and, for a face F, below the turn at which its support vertex could be
-//! overtaken by a neighbour vertex ([`super::shape::ContactShape::support_turn`]). When the j
-//! neighbours of least overlap (the rivals, j ≤ [`RIVALS`]) are too close for the test, the
+//! Reads: the pair frame and the [`KeptFacet`] of the pair's cache (built from the walk's facet
+//! and its [`Survey`]). Returns: the walk's facet, bit for bit, or `None` when the certificate
+//! does not hold (then the walk runs). Certifies: the walk settles on a facet F whose overlap
+//! o_F is below that of every neighbour i (by o_i − o_F) at the relative pose (R₀, t₀) of b in
+//! a's frame. At a later pose (R, t), with ρ = ‖R − R₀‖ (Frobenius, which bounds the turn of
+//! any vector by ρ times its length) and τ = |t − t₀|, each facet's overlap has changed by at
+//! most τ + k ρ, k its rate ([`super::facet_rates`]). So if (k_i + k_F) ρ + 2τ < o_i − o_F for
+//! every neighbour, F is still below them, and a walk from F would stop at F at once: the kept
+//! facet is the walk's, and its overlap is computed by the walk's own formulas
+//! (`PairFrame::face_a_at`, `PairFrame::face_b_at`, `facet::edge_pair`) from the kept vectors,
+//! bit for bit the walk's. Kept as one margin m = min_i (o_i − o_F) and one rate
+//! K = max_i k_i + k_F, the test is K ρ + 2τ < m. It also requires ρ below [`MAX_TURN`] and τ below
+//! [`MAX_SHIFT`] R_b (the rates use these caps), ρ below the turn at which an edge-pair test
+//! among F and its neighbours could change its outcome (a neighbour becoming a facet, or F
+//! ceasing to be one) and below the sine of the angle of each edge pair among them (so their
+//! axes turn continuously), and, for a face F, below the turn at which its support vertex could
+//! be overtaken by a neighbour vertex ([`super::shape::ContactShape::support_turn`]). When the
+//! j neighbours of least overlap (the rivals, j ≤ [`RIVALS`]) are too close for the test, the
 //! margin m_j to the next one is tested instead, with ρ also below the turns at which the
 //! rivals' support vertices could be overtaken (an edge pair has none), and the rivals are
-//! evaluated from the vectors kept for them as for the facet ([`KeptFacet::facet`]): the
-//! facet is the walk's if none has less overlap. Two faces resting flat on each other are
-//! such a cluster of near-tied facets: the face of a, the face of b and the pairs of their
-//! edges.
+//! evaluated from the vectors kept for them as for the facet ([`KeptFacet::facet`]): the facet
+//! is the walk's if none has less overlap. Two faces resting flat on each other are such a
+//! cluster of near-tied facets: the face of a, the face of b and the pairs of their edges.
 //!
-//! The rates (R_a, R_b the bodies' bounding radii about their centroids):
-//! - a face of a, o = offset − min_y n·(R y + t): b's points move by at most R_b ρ + τ, so
-//!   k = R_b;
-//! - a face of b, o = offset + (R n_g)·(t − x) with x a's support vertex, while x stays the
-//!   support: k = |t₀ − x| + MAX_SHIFT R_b (the axis turns by ρ, t moves by τ); otherwise
-//!   x's distance is bounded by R_a + |t₀|;
-//! - an edge pair, o = m·(p − q) for any points p, q of the two edges' lines: its axis
-//!   m = ±(u_a × R u_b)/|u_a × R u_b| turns by at most 2ρ/sin α (α the angle of the edges, by
-//!   |x/|x| − y/|y|| ≤ 2|x − y|/|y|), and q moves by at most R_b ρ + τ, so with p, q the
-//!   edges' points k = R_b + 2 (|p − q₀| + 2 MAX_SHIFT R_b)/sin α.
-//!
-//! This certificate is this project's own (kept-face margins as in `shape::AlignedFace`,
+//! This certificate is this project's own (kept-face margins as in `kept_scans::AlignedFace`,
 //! applied to the separating-axis facets of Gregorius's walk).
-use super::feature_walk::{edge_pair, edge_test, Edge, Facet, Feature, PairFrame, Survey, RIVALS};
+use super::facet::{edge_pair, edge_test, Edge, Facet, Feature, PairFrame};
+use super::facet_rates::{edge_rate, face_a_rate, face_b_rate, MAX_SHIFT, MAX_TURN};
+use super::feature_walk::{Survey, RIVALS};
 use crate::math::{Mat3, Vec3};
 
 /// What a facet's overlap is computed from, in each body's frame.
@@ -78,28 +71,6 @@ pub struct KeptFacet {
     turn: f64,
     /// Largest |Δt| certified (m).
     shift: f64,
-}
-
-/// Largest turn ‖ΔR‖ for which a kept facet is certified (the rates assume it).
-pub const MAX_TURN: f64 = 0.01;
-
-/// Largest shift |Δt|, in b's bounding radii, for which a kept facet is certified.
-pub const MAX_SHIFT: f64 = 0.01;
-
-/// Rate of a face of a (module doc).
-pub fn face_a_rate(radius_b: f64) -> f64 {
-    radius_b
-}
-
-/// Rate of a face of b whose support vertex of a lies at `reach` from b's centroid (module doc).
-pub fn face_b_rate(reach: f64, radius_b: f64) -> f64 {
-    reach + MAX_SHIFT * radius_b
-}
-
-/// Rate of an edge pair whose edges' points lie `spread` apart at an angle of sine `sine`
-/// (module doc).
-pub fn edge_rate(radius_b: f64, spread: f64, sine: f64) -> f64 {
-    radius_b + 2.0 * (spread + 2.0 * MAX_SHIFT * radius_b) / sine
 }
 
 impl Default for KeptFacet {
@@ -234,7 +205,8 @@ fn frobenius(m: Mat3) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::feature_walk::brute_force;
+    use crate::contact::facet::brute_force;
+    use crate::contact::facet_rates::face_b_rate_at;
     use crate::contact::shape::ContactShape;
     use crate::geometry::{random_rock, RockParams};
     use crate::math::Rot3;
@@ -399,11 +371,7 @@ mod tests {
                 check(0, Feature::FaceA(f), &|_| face_a_rate(rb));
             }
             for g in 0..b.face_normals.len() as u32 {
-                check(1, Feature::FaceB(g), &|f: &Facet| {
-                    let v = f.support as usize;
-                    let reach = if a.support_turn(v, f.axis) >= MAX_TURN { (a.vertices[v] - t0).length() } else { a.bounding_radius + t0.length() };
-                    face_b_rate(reach, rb)
-                });
+                check(1, Feature::FaceB(g), &|f: &Facet| face_b_rate_at(&a, f.support as usize, f.axis, t0, rb));
             }
             for ea in 0..a.edges.len() as u32 {
                 for eb in 0..b.edges.len() as u32 {

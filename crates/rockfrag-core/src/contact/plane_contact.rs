@@ -1,26 +1,19 @@
-//! Convex polyhedron against a planar wall.
+//! Convex polyhedron against a planar wall: the narrow phase of a body–wall pair.
 //!
 //! The wall is the half-space behind the plane (n · (x − p) < 0). Every vertex behind it
-//! penetrates by d_k = n · (p − x_k). The overlap is the smooth maximum (p-norm, p = 8)
-//!
-//! ```text
-//! δ = (Σ d_k^p)^(1/p),   w_k = ∂δ/∂d_k = (d_k / δ)^(p−1)
-//! ```
-//! and the law's force F(δ) acts as the wrench −∂U/∂q of U(δ(q)): a normal force F·Σw_k at
-//! the point Σ w_k x_k / Σ w_k (moved half the mean depth back towards the plane). The contact
-//! is therefore exactly power-consistent (the work done on the bodies is ∫ F dδ), so an
-//! elastic contact conserves energy and a box resting on a face cannot pump energy into
-//! rocking; the point moves continuously as vertices start or stop touching, and a face lying
-//! flat is pushed at its centre (a face-down cube rebounds without spin). The price: a contact
-//! through N equally deep vertices is N^(2/p) times stiffer than a single-vertex one (1.41 for
-//! a square face), which changes neither restitution nor loading work. Hand-written: parry has
-//! no power-consistent manifold.
-use super::narrow_phase::{ContactGeometry, Placed};
+//! penetrates by d_k = n · (p − x_k). The overlap δ is the smooth maximum of these depths
+//! ([`super::smooth_max`], p = 8), and the law's force F(δ) acts as the wrench −∂U/∂q of
+//! U(δ(q)): a normal force F·Σw_k at the point Σ w_k x_k / Σ w_k (moved half the mean depth
+//! back towards the plane). The contact is therefore exactly power-consistent (the work done on
+//! the bodies is ∫ F dδ), so an elastic contact conserves energy and a box resting on a face
+//! cannot pump energy into rocking; the point moves continuously as vertices start or stop
+//! touching, and a face lying flat is pushed at its centre (a face-down cube rebounds without
+//! spin). Reads: the body, the plane and the pair's [`NearVertices`]; returns the contact or
+//! `None` when no vertex is behind the plane.
+use super::contact_geometry::{ContactGeometry, Placed};
 use super::shape::ContactShape;
+use super::smooth_max::SmoothMax;
 use crate::math::Vec3;
-
-/// Exponent p of the smooth maximum.
-pub const SMOOTH_MAX_EXPONENT: i32 = 8;
 
 /// Most vertices kept near a wall by [`NearVertices`].
 pub const NEAR_VERTICES: usize = 8;
@@ -75,67 +68,6 @@ pub fn plane_contact(body: Placed, point: Vec3, normal: Vec3, near: &mut NearVer
     let m = SmoothMax::of(vertices, |v| base - local_normal.dot(v))?;
     let centroid = body.to_world(m.centroid());
     Some(ContactGeometry { normal: -normal, overlap: m.overlap(), point: centroid + normal * m.half_depth(), force_factor: m.force_factor() })
-}
-
-/// The smooth maximum δ = (Σ d_k^p)^(1/p) of the positive depths d_k of some points (module
-/// doc), kept as the sums it is computed from: of w_k = (d_k/d_max)^(p−1) and of w_k d_k/d_max
-/// (scaled by the deepest depth d_max for range safety), of w_k x_k and of w_k d_k.
-#[derive(Clone, Copy, Debug)]
-pub struct SmoothMax {
-    /// d_max (m).
-    pub deepest: f64,
-    sum_w: f64,
-    sum_p: f64,
-    weighted: Vec3,
-    depth_w: f64,
-}
-
-impl SmoothMax {
-    /// The sums over `points` with depths `depth`; `None` if none is at a positive depth.
-    pub fn of(points: &[Vec3], depth: impl Fn(Vec3) -> f64) -> Option<SmoothMax> {
-        let deepest = points.iter().map(|&x| depth(x)).fold(0.0, f64::max);
-        if deepest <= 0.0 {
-            return None;
-        }
-        let mut m = SmoothMax { deepest, sum_w: 0.0, sum_p: 0.0, weighted: Vec3::ZERO, depth_w: 0.0 };
-        for &x in points {
-            let d = depth(x);
-            if d > 0.0 {
-                let r = d / deepest;
-                let w = r.powi(SMOOTH_MAX_EXPONENT - 1);
-                m.sum_w += w;
-                m.sum_p += w * r;
-                m.weighted += x * w;
-                m.depth_w += w * d;
-            }
-        }
-        Some(m)
-    }
-
-    /// δ (m).
-    pub fn overlap(&self) -> f64 {
-        self.deepest * self.norm()
-    }
-
-    /// Σ w_k with w_k = ∂δ/∂d_k = (d_k/δ)^(p−1) = r_k^(p−1) / norm^(p−1).
-    pub fn force_factor(&self) -> f64 {
-        self.sum_w / self.norm().powi(SMOOTH_MAX_EXPONENT - 1)
-    }
-
-    /// Σ w_k x_k / Σ w_k.
-    pub fn centroid(&self) -> Vec3 {
-        self.weighted / self.sum_w
-    }
-
-    /// Half the weighted mean depth, Σ w_k d_k / (2 Σ w_k): how far the point is moved back.
-    pub fn half_depth(&self) -> f64 {
-        0.5 * self.depth_w / self.sum_w
-    }
-
-    /// δ / d_max = (Σ r_k^p)^(1/p).
-    fn norm(&self) -> f64 {
-        self.sum_p.powf(1.0 / SMOOTH_MAX_EXPONENT as f64)
-    }
 }
 
 #[cfg(test)]

@@ -1,103 +1,41 @@
-//! Convex polyhedron against convex polyhedron.
+//! The narrow phase of a convex polyhedron pair: one dispatcher, [`polyhedron_contact`], that
+//! tries the stages in order, each in a module of its own, each handing on to the next when it
+//! cannot certify its answer. Every stage returns the δ and n that GJK/EPA would, to its
+//! tolerance; what the pair keeps between steps is its [`PairCache`].
 //!
-//! 1. A pair that has a facet from the previous step (touching, or apart since it was): the
-//!    kept facet ([`super::kept_facet`]) while its certificate holds, else the feature walk
-//!    ([`super::feature_walk`]) from that facet, gives the penetration depth δ and its
-//!    direction n (a -> b), exactly and without GJK/EPA. For a pair that was apart, a facet
-//!    of negative overlap proves it still apart (by −overlap along its axis); one that does
-//!    not is only a local minimum, and the pair goes on to 3.
-//! 2. Cached separating axis (warm start): if the axis kept from the previous step still
-//!    separates the two support intervals, the pair is apart and nothing else is computed.
-//! 3. Otherwise GJK, and EPA when they overlap (parry3d-f64), warm-started from the cached
-//!    axis: the overlap δ is the penetration depth (continuous as bodies move and rotate) and
-//!    n its direction (a -> b). A new contact starts its feature walk from the EPA normal; if
-//!    the walk's facet agrees with EPA's depth (to EPA's tolerance) it is used and kept,
-//!    otherwise EPA's result, and the next step runs GJK/EPA again. Bodies GJK finds apart
-//!    keep the facet a walk from GJK's direction settles on, if it separates them (then 1
-//!    tests them next), else the axis.
-//! 4. Contact point and force. The face of either body best aligned with n is the reference
-//!    face, the other body's face most opposed to it the incident face; the incident face is
-//!    clipped by the reference face's side planes, and the clipped points k below the
-//!    reference plane (depth d_k) are weighted by w_k = (d_k/d_max)^(p−1), p = 8 (the weights
-//!    of the smooth maximum of `plane_contact`); the point is Σ w_k x_k / Σ w_k moved back half
-//!    the mean depth. With no clipped point (edge crossing edge) it is the midpoint of the EPA
-//!    witness points, or of the closest points of the two edges. The overlap and the force
-//!    follow the narrow phase's `ContactEnergy`:
-//!    - `Depth` (default): the overlap is δ, the force F(δ) along n at the point. Face-on-face
-//!      contacts push at the middle of the overlap polygon, an edge at the middle of its
-//!      submerged part, a vertex at the vertex; as soon as the faces tilt, the point moves
-//!      towards the deepest point, where the exact gradient of the depth acts (the EPA witness
-//!      point alone conserves energy best, 0.09 % in the 100-rock test, but spins a face-down
-//!      cube landing on a block at 0.6 rad/s; linear depth weights spin it not at all but drift
-//!      2 %; these weights: no spin and 0.38 %). Not the gradient of any energy: a rock
-//!      resting on a rock can creep and gain energy (issue #13).
-//!    - `Smooth`: the overlap is max(h, δ) with h = (Σ d_k^p)^(1/p) the smooth maximum of the
-//!      clipped depths, and while h is the larger the force is F(h) Σw_k along the reference
-//!      face's normal at the point (Σ w_k = ∂h/∂d_k summed, as against a wall): the wrench
-//!      −∂U(h)/∂q exactly for every incident vertex inside the reference face (its depth is a
-//!      function of the relative pose alone), and for a point where an incident edge crosses a
-//!      side plane up to the slide of that point along the edge (a relative term (n·e)/(m·e),
-//!      e the edge, m the side's normal: none for an edge lying in the face). While the pair
-//!      keeps its reference and incident faces the energy is continuous (points cross the
-//!      reference plane at d_k = 0; max(h, δ) hands over where the two are equal), so resting
-//!      and rocking contacts hold still; it jumps when the faces change and when a point
-//!      crosses a side plane below the reference plane, which tumbling collisions do often (the
-//!      100-rock test drifts 12 % in 1 s instead of 0.4 %). A face flat on a face through N
-//!      points is N^(2/p) times stiffer than a vertex (1.41 for a square); restitution and
-//!      loading work are the same functions of the overlap.
+//! 1. Kept facet ([`super::kept_facet`]): a pair with a facet from the previous step
+//!    (touching, or apart since) re-evaluates it from the vectors kept in its cache while a
+//!    Lipschitz certificate proves that the walk would stop there: the walk's facet, bit for bit.
+//! 2. Feature walk ([`super::feature_walk`]): otherwise a descent over the facets of the
+//!    Minkowski difference ([`super::facet`]) from that facet gives δ and n exactly, and is kept
+//!    for stage 1. For a pair that was apart, a facet of negative overlap proves it still apart
+//!    (by −overlap along its axis); one that does not is only a local minimum, and the pair goes
+//!    on to 4.
+//! 3. Cached separating axis ([`super::separating_axis`]): a pair with no facet whose axis kept
+//!    from the previous step still separates the two support intervals is apart, and nothing
+//!    else is computed.
+//! 4. GJK/EPA ([`super::gjk_epa`], parry3d-f64), warm-started from the cached axis: a new
+//!    contact starts its feature walk from the EPA normal; if the walk's facet agrees with EPA's
+//!    depth (to `EPA_AGREEMENT`) it is used and kept, otherwise EPA's result, and the next step
+//!    runs GJK/EPA again. Bodies GJK finds apart keep the facet a walk from GJK's direction
+//!    settles on, if it separates them (then 1 tests them next), else the axis.
+//! 5. Contact point ([`super::contact_point`]): the reference and incident faces of the normal,
+//!    clipped, their points weighted towards the deepest.
+//! 6. Overlap and force ([`super::contact_energy`]): δ at the point, or the smooth maximum of
+//!    the clipped depths, as the narrow phase's `ContactEnergy` says.
+//!
 //! The reference face is chosen by alignment, not by argument order, so swapping a and b gives
 //! the same overlap and point and the opposite normal.
-use super::clip::Polygon;
-use super::feature_walk::{Facet, Feature, PairFrame};
-use super::kept_faces::{FaceChoice, FaceLoop, KeptFaces, ShapeFace};
+use super::contact_energy::ContactEnergy;
+use super::contact_geometry::{ContactGeometry, Placed};
+use super::contact_point::clipped_centre;
+use super::facet::{Facet, Feature, PairFrame};
+use super::gjk_epa::{gjk_epa, EPA_AGREEMENT};
 use super::kept_facet::KeptFacet;
-use super::plane_contact::SmoothMax;
-use super::narrow_phase::{ContactEnergy, ContactGeometry, PairCache, Placed};
+use super::pair_cache::PairCache;
+use super::separating_axis::{gap_along, gap_along_kept};
 use crate::math::{Mat3, Pose3, Vec3};
-use super::shape::{AlignedFace, ContactShape, KeptSupport};
-use parry3d_f64::query::epa::EPA;
-use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
-use std::cell::RefCell;
-
-thread_local! {
-    /// One EPA per thread, reused: its polytope buffers are allocated once, not per contact.
-    static EPA_BUFFERS: RefCell<EPA> = RefCell::new(EPA::new());
-    /// One clipping polygon per thread (its two 64-point buffers are not cleared per contact).
-    static POLYGON: RefCell<Polygon> = RefCell::new(Polygon::new());
-}
-
-/// parry's `contact_support_map_support_map_with_params` with the EPA of this thread: GJK from
-/// `dir` (b in a's frame, `pos12`), EPA if the shapes overlap.
-fn gjk_epa(pos12: &Pose3, a: &ContactShape, b: &ContactShape, simplex: &mut VoronoiSimplex, dir: Vec3) -> GJKResult {
-    simplex.reset(CsoPoint::from_shapes(pos12, a, b, dir));
-    let result = gjk::closest_points(pos12, a, b, 0.0, true, simplex);
-    if result != GJKResult::Intersection {
-        return result;
-    }
-    match EPA_BUFFERS.with_borrow_mut(|epa| epa.closest_points(pos12, a, b, simplex)) {
-        Some((p1, p2, n)) => GJKResult::ClosestPoints(p1, p2, n),
-        None => GJKResult::NoIntersection(Vec3::X),
-    }
-}
-
-/// Gap between the support intervals of a and b along the world axis `n` (> 0: separated).
-fn gap_along(a: Placed, b: Placed, n: Vec3) -> f64 {
-    let max_a = a.position.dot(n) + a.shape.support(a.orientation.inverse() * n);
-    let min_b = b.position.dot(n) - b.shape.support(b.orientation.inverse() * -n);
-    min_b - max_a
-}
-
-/// [`gap_along`], the same value, with the two support vertices kept in `kept` (a's, b's): a
-/// pair a hair apart is tested every step, and its supports barely turn.
-fn gap_along_kept(a: Placed, b: Placed, n: Vec3, kept: &mut [KeptSupport; 2]) -> f64 {
-    let max_a = a.position.dot(n) + a.shape.support_kept(a.orientation.inverse() * n, &mut kept[0]);
-    let min_b = b.position.dot(n) - b.shape.support_kept(b.orientation.inverse() * -n, &mut kept[1]);
-    min_b - max_a
-}
-
-/// Largest difference between EPA's depth and the walk's for the walk's facet to be taken as
-/// the contact's (m): parry's EPA stops within about 1e-10 of the depth of rocks of 0.2 m.
-const EPA_AGREEMENT: f64 = 1e-9;
+use parry3d_f64::query::gjk::{GJKResult, VoronoiSimplex};
 
 /// b in a's body frame, for the feature walk.
 fn pair_frame<'s>(a: &Placed<'s>, b: &Placed<'s>) -> PairFrame<'s> {
@@ -105,9 +43,10 @@ fn pair_frame<'s>(a: &Placed<'s>, b: &Placed<'s>) -> PairFrame<'s> {
     PairFrame::new(a.shape, b.shape, Mat3::from_quat(to_a * b.orientation), to_a * (b.position - a.position))
 }
 
-/// Contact between a and b (see the module doc).
+/// Contact between a and b: the stages of the module doc in order.
 pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache, energy: ContactEnergy) -> Option<ContactGeometry> {
     if cache.feature != Feature::Unknown {
+        // Stages 1 and 2: the kept facet, else the walk from it.
         let frame = pair_frame(&a, &b);
         // A facet that separates proves the pair apart; one that does not, for a pair that was
         // apart, is only a local minimum: the new contact is found as below.
@@ -122,6 +61,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache, energy: C
             }
         }
     }
+    // Stage 3: the cached separating axis.
     if cache.axis != Vec3::ZERO && !cache.touching && cache.feature == Feature::Unknown {
         let gap = gap_along_kept(a, b, cache.axis, &mut cache.supports);
         if gap > 0.0 {
@@ -129,6 +69,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache, energy: C
             return None;
         }
     }
+    // Stage 4: GJK/EPA.
     cache.clearance = 0.0;
     cache.touching = false;
     cache.feature = Feature::Unknown;
@@ -194,96 +135,9 @@ fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: Op
         Feature::FaceB(g) => Some((false, g as usize)),
         _ => None,
     };
+    // Stages 5 and 6: the contact point, the overlap and the force.
     let depth = ContactGeometry { normal, overlap: facet.overlap, point: a.to_world(cache.kept.witness_mid(frame, &facet)), force_factor: 1.0 };
     Some(energy.contact(clipped_centre(a, b, normal, face, &mut cache.aligned, &mut cache.faces), depth))
-}
-
-/// The clipped points below the reference plane (module doc, 4): the smooth maximum of their
-/// depths and the world point Σ w_k x_k / Σ w_k moved back half the mean depth.
-#[derive(Clone, Copy, Debug)]
-struct Clipped {
-    point: Vec3,
-    smooth: SmoothMax,
-    /// The reference face's normal, world frame, from a to b.
-    normal: Vec3,
-}
-
-impl ContactEnergy {
-    /// The contact of a touching pair from its clipped points and from the facet's depth δ
-    /// (`depth`: δ along the facet's axis at its witness midpoint).
-    fn contact(self, clipped: Option<Clipped>, depth: ContactGeometry) -> ContactGeometry {
-        match (self, clipped) {
-            (ContactEnergy::Depth, Some(c)) => ContactGeometry { point: c.point, ..depth },
-            (ContactEnergy::Smooth, Some(c)) => {
-                let smooth = ContactGeometry { normal: c.normal, overlap: c.smooth.overlap(), point: c.point, force_factor: c.smooth.force_factor() };
-                if smooth.overlap >= depth.overlap { smooth } else { depth }
-            }
-            (_, None) => depth,
-        }
-    }
-}
-
-/// Weighted centre of the incident face clipped by the reference face (module doc, 4).
-/// `face`: the facet's face when the walk's facet is one (a's face: true), which is then the
-/// face best aligned with the normal, and the reference face. The best aligned faces are
-/// looked up through `aligned` (a's with the normal, b's against it): the incident face is the
-/// other body's. The two faces' data are taken from `kept` when it holds them.
-fn clipped_centre(a: Placed, b: Placed, normal: Vec3, face: Option<(bool, usize)>, aligned: &mut [AlignedFace; 2], kept: &mut KeptFaces) -> Option<Clipped> {
-    let [kept_a, kept_b] = aligned;
-    let mut best_a = || a.shape.most_aligned_face_kept(a.orientation.inverse() * normal, kept_a);
-    let mut best_b = || b.shape.most_aligned_face_kept(b.orientation.inverse() * -normal, kept_b);
-    let (reference_is_a, ref_face, inc_face) = match face {
-        Some((true, f)) => (true, f, best_b().0),
-        Some((false, g)) => (false, g, best_a().0),
-        None => {
-            let ((fa, align_a), (fb, align_b)) = (best_a(), best_b());
-            if align_a >= align_b { (true, fa, fb) } else { (false, fb, fa) }
-        }
-    };
-    let (reference, incident) = if reference_is_a { (a, b) } else { (b, a) };
-    let choice = FaceChoice { reference_is_a, reference: ref_face as u32, incident: inc_face as u32 };
-    let sign = if reference_is_a { 1.0 } else { -1.0 };
-    POLYGON.with_borrow_mut(|polygon| match kept.get(choice, reference.shape, incident.shape) {
-        Some((n, offset, ref_loop, inc_loop)) => clip_and_weigh(polygon, reference, n, offset, ref_loop, incident, inc_loop, sign),
-        None => {
-            let faces = (ShapeFace { shape: reference.shape, face: ref_face }, ShapeFace { shape: incident.shape, face: inc_face });
-            let (n, offset) = (reference.shape.face_normals[ref_face], reference.shape.face_offsets[ref_face]);
-            clip_and_weigh(polygon, reference, n, offset, &faces.0, incident, &faces.1, sign)
-        }
-    })
-}
-
-/// The weighted centre of the incident face `inc_loop` clipped by the reference face
-/// `ref_loop` with outward normal `n` and plane offset `offset` (see `clipped_centre`; each
-/// in its body's frame), in `polygon`. The clipping is done in the reference body's frame:
-/// the incident loop is moved into it once, the side planes are the reference loop's own, and
-/// only the centre is moved back to the world.
-fn clip_and_weigh(polygon: &mut Polygon, reference: Placed, n: Vec3, offset: f64, ref_loop: &impl FaceLoop, incident: Placed, inc_loop: &impl FaceLoop, sign: f64) -> Option<Clipped> {
-    polygon.clear();
-    let to_reference = reference.orientation.inverse();
-    let rotation = Mat3::from_quat(to_reference * incident.orientation);
-    let shift = to_reference * (incident.position - reference.position);
-    for k in 0..inc_loop.vertex_count() {
-        if !polygon.push(rotation * inc_loop.vertex(k) + shift) {
-            return None;
-        }
-    }
-    let count = ref_loop.vertex_count();
-    let centre = (0..count).map(|k| ref_loop.vertex(k)).fold(Vec3::ZERO, |s, p| s + p) / count as f64;
-    for k in 0..count {
-        let p = ref_loop.vertex(k);
-        let q = ref_loop.vertex((k + 1) % count);
-        let mut side = (q - p).cross(n);
-        if side.dot(centre - p) > 0.0 {
-            side = -side;
-        }
-        let side = side.normalize_or_zero();
-        if !polygon.clip(side, side.dot(p)) {
-            return None;
-        }
-    }
-    let m = SmoothMax::of(polygon.points(), |p| offset - n.dot(p))?;
-    Some(Clipped { point: reference.to_world(m.centroid() + n * m.half_depth()), smooth: m, normal: reference.orientation * n * sign })
 }
 
 #[cfg(test)]
@@ -308,7 +162,7 @@ mod tests {
     /// The overlap and force factor of n points of equal depth `depth` under `energy`: δ and 1
     /// for the depth, n^(1/p) δ and n^(1/p) for the smooth overlap.
     fn of_points(energy: ContactEnergy, n: f64, depth: f64) -> (f64, f64) {
-        let factor = if energy == ContactEnergy::Smooth { n.powf(1.0 / crate::contact::plane_contact::SMOOTH_MAX_EXPONENT as f64) } else { 1.0 };
+        let factor = if energy == ContactEnergy::Smooth { n.powf(1.0 / crate::contact::smooth_max::SMOOTH_MAX_EXPONENT as f64) } else { 1.0 };
         (depth * factor, factor)
     }
 
@@ -347,32 +201,6 @@ mod tests {
 
     fn rock(seed: u64) -> ContactShape {
         ContactShape::new(&crate::geometry::random_rock(0.2, seed, &crate::geometry::RockParams::default()).unwrap()).unwrap()
-    }
-
-    /// EPA's depth of a at the origin and b at (`q`, `t`), a's frame = world.
-    fn epa_depth(a: &ContactShape, b: &ContactShape, q: Rot3, t: Vec3) -> Option<f64> {
-        let pos12 = Pose3::from_parts(t, q);
-        match gjk_epa(&pos12, a, b, &mut VoronoiSimplex::new(), t.normalize()) {
-            GJKResult::ClosestPoints(p1, p2, n) => Some(-(p2 - p1).dot(n)),
-            _ => None,
-        }
-    }
-
-    #[test]
-    fn the_separating_axis_depth_over_all_facets_is_epas_depth() {
-        // An independent check of the facets (above all the edge-pair test) of the walk.
-        let mut compared = 0;
-        for k in 0..40u64 {
-            let (a, b) = (rock(100 + k), rock(200 + k));
-            let q = Rot3::from_rotation_z(k as f64 * 0.9) * Rot3::from_rotation_x(k as f64 * 0.4);
-            let t = Rot3::from_rotation_y(k as f64 * 1.3) * Rot3::from_rotation_z(k as f64 * 0.6) * Vec3::new(0.17, 0.0, 0.0);
-            let sat = crate::contact::feature_walk::brute_force(&PairFrame::new(&a, &b, Mat3::from_quat(q), t));
-            if let Some(epa) = epa_depth(&a, &b, q, t).filter(|&d| d > 0.0) {
-                assert!((sat - epa).abs() < EPA_AGREEMENT, "pair {k}: SAT {sat}, EPA {epa}");
-                compared += 1;
-            }
-        }
-        assert!(compared >= 20, "only {compared} pairs overlapped");
     }
 
     #[test]

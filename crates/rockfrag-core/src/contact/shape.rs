@@ -1,52 +1,16 @@
 //! A body's convex shape prepared for the narrow phase: flat arrays in the body frame
-//! (centroid at the origin, principal axes). The support function (max over vertices of v·d)
-//! and the most aligned face (max over face normals of n·d) are [`Scan`]s: coordinates stored
-//! in blocks of four vectors' x, y and z, scanned in four independent lanes with selects instead
-//! of branches, which the compiler vectorises. The support function is also the
-//! [`SupportMap`] that parry's GJK/EPA call (faster than parry's own hull, which scans an
-//! array of points with a branch per point).
-use crate::geometry::ConvexPolyhedron;
+//! (centroid at the origin, principal axes), the edges in records of what the facets read, and
+//! the support function (max over vertices of v·d) and most aligned face (max over face
+//! normals of n·d) as [`Scan`]s. The support function is also the [`SupportMap`] that parry's
+//! GJK/EPA call (faster than parry's own hull, which scans an array of points with a branch per
+//! point).
+use super::scan::Scan;
 use super::topology::Topology;
+use crate::geometry::ConvexPolyhedron;
 use crate::math::Vec3;
 use parry3d_f64::shape::SupportMap;
 
-/// Lanes of a [`Scan`].
-const LANES: usize = 4;
-
-/// A set of vectors stored for the scan "which one maximises v · d": blocks of [`LANES`]
-/// vectors, each block their x, then y, then z coordinates (one contiguous array, read front to
-/// back), the last block padded by repeating vector 0 (lane 0 holds vector 0 itself, so a
-/// repeat never changes the winner's index).
-#[derive(Clone, Debug)]
-struct Scan {
-    blocks: Vec<[[f64; LANES]; 3]>,
-}
-
-impl Scan {
-    fn new(vectors: &[Vec3]) -> Scan {
-        let blocks = (0..vectors.len().div_ceil(LANES))
-            .map(|k| std::array::from_fn(|c| std::array::from_fn(|l| vectors.get(k * LANES + l).unwrap_or(&vectors[0])[c])))
-            .collect();
-        Scan { blocks }
-    }
-
-    /// The index maximising v · d (the lowest index among equal maxima) and v · d.
-    fn argmax(&self, d: Vec3) -> (usize, f64) {
-        let mut best = [f64::NEG_INFINITY; LANES];
-        let mut index = [0usize; LANES];
-        for (k, [x, y, z]) in self.blocks.iter().enumerate() {
-            for l in 0..LANES {
-                let dot = x[l] * d.x + y[l] * d.y + z[l] * d.z;
-                let better = dot > best[l];
-                best[l] = if better { dot } else { best[l] };
-                index[l] = if better { k * LANES + l } else { index[l] };
-            }
-        }
-        (1..LANES).fold((index[0], best[0]), |(i, b), l| if best[l] > b || best[l] == b && index[l] < i { (index[l], best[l]) } else { (i, b) })
-    }
-}
-
-/// An edge with what the feature walk reads of it, in one record (112 bytes) instead of five
+/// An edge with what the facets of the narrow phase read of it, in one record (112 bytes) instead of five
 /// arrays: the walk visits edges in no order, and each array read would be a cache miss.
 #[derive(Clone, Copy, Debug)]
 pub struct EdgeRecord {
@@ -62,45 +26,6 @@ pub struct EdgeRecord {
     pub faces: [u32; 2],
     /// Its end vertices (`point` is the first).
     pub ends: [u32; 2],
-}
-
-/// The face of a shape most aligned with a direction, kept from step to step with what
-/// certifies it: each face's alignment n·d changes by at most |Δd| when d changes (unit
-/// normals), so while 2|d − d_scan| is below the margin between the best and the second-best
-/// alignment at the scan, the best face is the same and the scan of every face (a few cache
-/// misses each on a bed of thousands of shapes) is not needed.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AlignedFace {
-    face: u32,
-    /// Its normal (so that a kept face is not read from the shape).
-    normal: Vec3,
-    direction: Vec3,
-    margin: f64,
-}
-
-impl Default for AlignedFace {
-    /// Nothing kept: the next query scans.
-    fn default() -> Self {
-        AlignedFace { face: 0, normal: Vec3::ZERO, direction: Vec3::ZERO, margin: -1.0 }
-    }
-}
-
-/// A shape's support vertex along a direction, kept from step to step with what certifies it
-/// ([`ContactShape::support_turn`]): while the direction (body frame) has turned less than
-/// `turn` since, the vertex is still the support, and its point is kept so that the support
-/// value is computed without reading the shape.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct KeptSupport {
-    point: Vec3,
-    direction: Vec3,
-    turn: f64,
-}
-
-impl Default for KeptSupport {
-    /// Nothing kept: the next query scans.
-    fn default() -> Self {
-        KeptSupport { point: Vec3::ZERO, direction: Vec3::ZERO, turn: -1.0 }
-    }
 }
 
 /// Contact data of one shape, body frame.
@@ -220,34 +145,6 @@ impl ContactShape {
     }
 }
 
-impl ContactShape {
-    /// [`Self::most_aligned_face`] of a unit direction `d`, the same face and alignment, taken
-    /// from `kept` while that certifies it (see [`AlignedFace`]; the alignment is recomputed as
-    /// the scan computes it) and scanned and kept otherwise.
-    pub fn most_aligned_face_kept(&self, d: Vec3, kept: &mut AlignedFace) -> (usize, f64) {
-        if 2.0 * (d - kept.direction).length() + 1e-12 < kept.margin {
-            return (kept.face as usize, kept.normal.dot(d));
-        }
-        let (f, best) = self.most_aligned_face(d);
-        let second = self.face_normals.iter().enumerate().filter(|&(g, _)| g != f).map(|(_, n)| n.dot(d)).fold(f64::NEG_INFINITY, f64::max);
-        *kept = AlignedFace { face: f as u32, normal: self.face_normals[f], direction: d, margin: best - second };
-        (f, best)
-    }
-}
-
-impl ContactShape {
-    /// [`Self::support`] of `d`, the same value, computed from `kept` while that certifies it
-    /// (see [`KeptSupport`]), scanned and kept otherwise.
-    pub fn support_kept(&self, d: Vec3, kept: &mut KeptSupport) -> f64 {
-        if (d - kept.direction).length() < kept.turn {
-            return kept.point.dot(d);
-        }
-        let (v, h) = self.support_vertex(d);
-        *kept = KeptSupport { point: self.vertices[v], direction: d, turn: self.support_turn(v, d) };
-        h
-    }
-}
-
 impl SupportMap for ContactShape {
     fn local_support_point(&self, dir: Vec3) -> Vec3 {
         self.vertices[self.support_vertex(dir).0]
@@ -261,18 +158,20 @@ pub fn cuboid(a: f64, b: f64, c: f64) -> ConvexPolyhedron {
     ConvexPolyhedron::from_points(&pts).expect("box")
 }
 
+/// Uniform numbers in [−0.5, 0.5) from a linear congruential generator (test fixture).
+#[cfg(test)]
+pub fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Uniform numbers in [−0.5, 0.5) from a linear congruential generator.
-    fn uniform(seed: u64) -> impl FnMut() -> f64 {
-        let mut state = seed;
-        move || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        }
-    }
+    use crate::contact::kept_scans::AlignedFace;
 
     #[test]
     fn support_and_aligned_face_are_the_first_of_largest_projection() {
@@ -299,22 +198,6 @@ mod tests {
             reuses += usize::from(kept == reused);
         }
         assert!(reuses > 100 && reuses < 1000, "{reuses} of 1000 queries reused the kept face: both ways must be tested");
-    }
-
-    #[test]
-    fn a_kept_support_gives_the_scans_value() {
-        // A direction drifting by small random turns: the kept support's value is the scan's,
-        // bit for bit, whether it was kept or scanned anew.
-        let shape = ContactShape::new(&crate::geometry::random_rock(0.2, 5, &crate::geometry::RockParams::default()).unwrap()).unwrap();
-        let mut next = uniform(11);
-        let (mut d, mut kept, mut reused) = (Vec3::new(0.3, -0.2, 0.9).normalize(), KeptSupport::default(), 0);
-        for _ in 0..20000 {
-            d = (d + Vec3::new(next(), next(), next()) * 2e-2).normalize();
-            let before = kept;
-            assert_eq!(shape.support_kept(d, &mut kept).to_bits(), shape.support(d).to_bits());
-            reused += usize::from(kept == before);
-        }
-        assert!(reused > 10000 && reused < 20000, "{reused} of 20000 queries reused the kept support: both ways must be tested");
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! Adjacency of a contact shape's boundary: each edge with its two end vertices and its two
 //! faces, the edges of each face (in loop order) and the edges around each vertex, in flat
-//! compressed arrays. The feature walk of the narrow phase ([`super::feature_walk`]) steps
-//! from face to neighbouring face and edge pair through them. Hand-written: parry's convex
+//! compressed arrays. The feature walk of the narrow phase steps from face to neighbouring face
+//! and edge pair through them. Hand-written: parry's convex
 //! polyhedron keeps a similar structure but only for its own triangulated hull.
 use std::collections::HashMap;
 

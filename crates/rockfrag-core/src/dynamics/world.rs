@@ -11,7 +11,7 @@ use super::wall::Wall;
 use super::accumulate::HalfSums;
 use crate::contact::broad_phase::SweepAndPrune;
 use crate::contact::history::{Contactee, PairGate, PairList, PairState};
-use crate::contact::narrow_phase::{ClipNarrowPhase, NarrowPhase, PairCache};
+use crate::contact::{ClipNarrowPhase, NarrowPhase, PairCache};
 use crate::contact::plane_contact::NearVertices;
 use crate::contact::pair_law::{particle_stiffness, DEFAULT_TANGENTIAL_RATIO};
 use crate::contact::shape::ContactShape;

@@ -9,7 +9,7 @@ use super::error::EngineError;
 use super::parallel::{each_light_mut, each_mut, each_mut2, each_mut3};
 use super::world::{EnergyPartition, World};
 use crate::contact::history::{Contactee, PairGate, PairState};
-use crate::contact::narrow_phase::{NarrowPhase, PairCache, Placed};
+use crate::contact::{NarrowPhase, PairCache, Placed};
 use crate::contact::normal_law::walton_braun;
 use crate::contact::pair_law::{pair_law, particle_stiffness, PairLaw};
 use crate::contact::tangential_law::coulomb_spring;
