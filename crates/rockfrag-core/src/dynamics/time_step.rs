@@ -4,7 +4,7 @@
 //! stiffness a contact on moving body i can have: its particle stiffness K_p,i in series with
 //! the stiffest partner (any body, itself included, or any wall seen from its size), divided
 //! by ε_min² (K_nu = K_nl / ε²), times 2 for the smooth-maximum wall contacts through several
-//! vertices (up to N^(2/p) stiffer, see `contact::plane_contact`; 2 covers N ≤ 16). For a pair of equal bodies this keeps ω·dt ≤ √2 < 2, the
+//! vertices (up to N^(2/p) stiffer, see `contact::smooth_max`; 2 covers N ≤ 16). For a pair of equal bodies this keeps ω·dt ≤ √2 < 2, the
 //! leapfrog limit, with room for several simultaneous contacts. `Auto` uses `safety · dt_max`.
 use super::error::EngineError;
 
