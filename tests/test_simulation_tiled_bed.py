@@ -112,3 +112,21 @@ def test_the_scenario_key_is_checked(tmp_path):
     with pytest.raises(ConfigError, match=r"bed\.tile = \[20, 2\]: the cell's bed\.length/20 = 0\.1 m must be >= "
                                           r"2·bed\.particle_size = 0\.4 m"):
         scenario("[20, 2]")
+
+
+def test_tile_cell_gives_the_tile_counts_and_one_cell_for_every_bed_size(tmp_path):
+    """bed.tile_cell: the counts follow the bed's size; the cell of a bed of several cells has the
+    rock count (and so, with the seed, the rocks) of the bed of one cell."""
+    def scenario(text: str):
+        path = tmp_path / "s.toml"
+        path.write_text(f"[bed]\nlayer_height = 0.4\n{text}\n[block]\nsize = 0.4\n")
+        return load_scenario(path)
+    one = scenario("length = 2.4\ntile_cell = 2.4")
+    assert one["bed.tile"] is None
+    for n in (2, 4):
+        several = scenario(f"length = {2.4 * n}\ntile_cell = 2.4")
+        assert several["bed.tile"] == [n, n]
+        assert -(-several["bed.count"] // (n * n)) == one["bed.count"]
+    assert scenario("length = 6.0\nwidth = 2.0\ntile_cell = 2.4")["bed.tile"] == [2, 1]
+    with pytest.raises(ConfigError, match=r"bed\.tile_cell = 1\.0: not allowed together with bed\.tile = \[2, 2\]"):
+        scenario("length = 2.0\ntile = [2, 2]\ntile_cell = 1.0")

@@ -179,6 +179,9 @@ def resolve(values: dict) -> dict:
             out["bed.layer_height"] = 3.0 * d
         volume = 0.6 * out["bed.length"] * out["bed.width"] * out["bed.layer_height"]
         out["bed.count"] = max(1, math.ceil(volume / (math.pi * d**3 / 6.0)))
+    if out["bed.tile_cell"] is not None and out["bed.tile"] is None:
+        tile = [max(1, round(out[k] / out["bed.tile_cell"])) for k in ("bed.length", "bed.width")]
+        out["bed.tile"] = None if tile == [1, 1] else tile
     return out
 
 
@@ -230,6 +233,9 @@ def check_combination(values: dict, where: str = "") -> list[str]:
     if values.get("block.size") is not None and values.get("block.volume") is not None:
         problems.append(f"block.volume = {show(values['block.volume'])}: not allowed together with "
                         f"block.size = {show(values['block.size'])}; give one of them")
+    if values.get("bed.tile") is not None and values.get("bed.tile_cell") is not None:
+        problems.append(f"bed.tile_cell = {show(values['bed.tile_cell'])}: not allowed together with "
+                        f"bed.tile = {show(values['bed.tile'])}; give one of them")
     block, d = out["block.size"], out["bed.particle_size"]
     if out["bed.tile"] is not None and out["ground.type"] == "bed":
         for name, n in zip(("bed.length", "bed.width"), out["bed.tile"]):
