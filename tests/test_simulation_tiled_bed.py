@@ -123,10 +123,13 @@ def test_tile_cell_gives_the_tile_counts_and_one_cell_for_every_bed_size(tmp_pat
         return load_scenario(path)
     one = scenario("length = 2.4\ntile_cell = 2.4")
     assert one["bed.tile"] is None
-    for n in (2, 4):
+    for n in (3, 5):
         several = scenario(f"length = {2.4 * n}\ntile_cell = 2.4")
         assert several["bed.tile"] == [n, n]
         assert -(-several["bed.count"] // (n * n)) == one["bed.count"]
-    assert scenario("length = 6.0\nwidth = 2.0\ntile_cell = 2.4")["bed.tile"] == [2, 1]
+    # odd counts, the nearest to L / c (ties down): the cell itself under the block
+    assert scenario("length = 6.0\nwidth = 2.0\ntile_cell = 2.4")["bed.tile"] == [3, 1]
+    assert scenario("length = 4.8\ntile_cell = 2.4")["bed.tile"] is None
+    assert scenario("length = 9.6\ntile_cell = 2.4")["bed.tile"] == [3, 3]
     with pytest.raises(ConfigError, match=r"bed\.tile_cell = 1\.0: not allowed together with bed\.tile = \[2, 2\]"):
         scenario("length = 2.0\ntile = [2, 2]\ntile_cell = 1.0")

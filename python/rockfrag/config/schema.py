@@ -169,9 +169,9 @@ KEYS: tuple[Key, ...] = (
         "mirror images across its side walls, relax and hold the whole (docs/scenarios.md, \"Beds of the study's size\"; default: one "
         "deposition of the whole bed)", Range(1, 1000), nullable=True, sweepable=False, length=2,
         recorded_when_given=True),
-    Key("bed", "tile_cell", float, None, "m", "mirror tiling by cell size: bed.tile = "
-        "[round(bed.length/tile_cell), round(bed.width/tile_cell)], each at least 1 ([1, 1]: one "
-        "deposition); the cell of a bed of several cells is then the bed of one cell with the same "
+    Key("bed", "tile_cell", float, None, "m", "mirror tiling by cell size: bed.tile = the odd "
+        "numbers nearest to bed.length/tile_cell and bed.width/tile_cell ([1, 1]: one deposition), "
+        "so that the cell itself lies under the block; the cell of an n x n bed is then the bed of one cell with the same "
         "seed, so beds of several sizes share their rocks (default: no tiling by size; not with "
         "bed.tile)", POSITIVE,
         nullable=True, recorded_when_given=True),

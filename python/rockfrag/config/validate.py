@@ -180,7 +180,9 @@ def resolve(values: dict) -> dict:
         volume = 0.6 * out["bed.length"] * out["bed.width"] * out["bed.layer_height"]
         out["bed.count"] = max(1, math.ceil(volume / (math.pi * d**3 / 6.0)))
     if out["bed.tile_cell"] is not None and out["bed.tile"] is None:
-        tile = [max(1, round(out[k] / out["bed.tile_cell"])) for k in ("bed.length", "bed.width")]
+        # the odd count nearest to L / c (ties down): the middle tile, the cell itself, lies under the block
+        tile = [2 * max(0, math.ceil((out[k] / out["bed.tile_cell"] - 1.0) / 2.0 - 0.5)) + 1
+                for k in ("bed.length", "bed.width")]
         out["bed.tile"] = None if tile == [1, 1] else tile
     return out
 
