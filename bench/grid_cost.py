@@ -1,7 +1,7 @@
 """Cost of a sweep grid (issue: the study reproduced): sample runs per block size, extrapolated.
 
     .venv/bin/python bench/grid_cost.py scenarios/paper.toml --sizes 0.1 1 2 --heights 5 25 \
-        --cache-dir /work/studies/grid-cost/beds [--repeat 0] [--json OUT.json]
+        --cache-dir out/grid-cost/beds [--repeat 0] [--json OUT.json]
 
 For every sampled block size D and height h it takes the sweep's run of that grid point and
 repeat (the same scenario and seeds as ``rockfrag sweep``), deposits its bed (timed apart: a
