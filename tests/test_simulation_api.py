@@ -77,7 +77,7 @@ def test_a_resting_cube_carries_its_weight_through_the_floor_contacts():
     assert c["pairs"].shape[1] == 2 and np.all(c["pairs"][:, 1] == -1) and np.all(c["walls"] == 0)
     np.testing.assert_allclose(np.linalg.norm(c["normals"], axis=1), 1.0, rtol=1e-12)
     assert np.all(c["normal_forces"] >= 0) and np.all(c["overlaps"] >= 0)
-    assert abs(total / n) == pytest.approx(weight, rel=0.01)
+    assert total / n == pytest.approx(weight, rel=0.01)     # on the cube (body a), upwards
 
 
 @pytest.mark.parametrize("sleep", [True, False])

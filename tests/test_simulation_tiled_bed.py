@@ -133,3 +133,22 @@ def test_tile_cell_gives_the_tile_counts_and_one_cell_for_every_bed_size(tmp_pat
     assert scenario("length = 9.6\ntile_cell = 2.4")["bed.tile"] == [3, 3]
     with pytest.raises(ConfigError, match=r"bed\.tile_cell = 1\.0: not allowed together with bed\.tile = \[2, 2\]"):
         scenario("length = 2.0\ntile = [2, 2]\ntile_cell = 1.0")
+
+
+def test_a_bed_loaded_asleep_sleeps_until_something_touches_it(beds):
+    tiled = beds[0]
+    awake = rockfrag.Simulation()
+    awake.add_bed(tiled)
+    awake.run(0.05)
+    # Loaded awake, the rocks ring on their fresh contacts (no tangential springs yet) and most
+    # stay awake; loaded asleep they sleep on, unmoved, until a block lands.
+    assert np.count_nonzero(~awake.asleep) > tiled.count // 2
+    sim = rockfrag.Simulation()
+    sim.add_bed(tiled, asleep=True)
+    sim.run(0.05)
+    assert sim.asleep.all() and np.array_equal(sim.positions, tiled.positions)
+    block = rockfrag.geometry.random_rock(0.3, seed=5).vertices
+    sim.add_body(block, SOFT_ORE, (0.0, 0.0, tiled.height + 0.2), velocity=(0.0, 0.0, -5.0))
+    sim.run(0.05)
+    woken = np.count_nonzero(~sim.asleep[:-1])
+    assert 0 < woken < tiled.count

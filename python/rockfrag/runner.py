@@ -170,7 +170,8 @@ def _add_ground(sim: Simulation, scenario: Scenario, bed: Bed | None, rock: Mate
         sim.add_plane((0.0, 0.0, 0.0), tuple(ground_normal(scenario)), rock)
         return
     size = max(b["size"] for b in scenario.blocks)
-    sim.add_bed(bed, rock, wall_height=bed.height + 3.0 * size, breakable=scenario["breakage.bed_breakable"])
+    sim.add_bed(bed, rock, wall_height=bed.height + 3.0 * size, breakable=scenario["breakage.bed_breakable"],
+                asleep=scenario["bed.start_asleep"])
 
 
 def _release(sim: Simulation, scenario: Scenario, block: dict, rock: Material,

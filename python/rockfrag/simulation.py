@@ -74,11 +74,15 @@ class Simulation:
         self._sim.add_box(float(length), float(width), float(height), material)
 
     def add_bed(self, bed: Bed, material: Material | None = None, *, walls: bool = True,
-                wall_height: float | None = None, breakable: bool = False) -> np.ndarray:
+                wall_height: float | None = None, breakable: bool = False, asleep: bool = False) -> np.ndarray:
         """Add the rocks of a settled bed at rest (and, with ``walls``, its box); return their ids.
 
         ``material`` defaults to the bed's own; the box gets the bed's wall material and is
-        ``wall_height`` high (default twice the bed height).
+        ``wall_height`` high (default twice the bed height). With ``asleep`` the rocks start
+        asleep with the forces of their contacts (``rockfrag_core`` ``World::start_asleep``): they
+        cost nothing until an awake body faster than 1 cm/s touches one or the forces on one get
+        out of balance by half its weight; awake, a loaded bed rings on its fresh contacts and
+        every rock is integrated until it has been still for 20 ms.
         """
         material = material if material is not None else bed.material
         if walls:
@@ -86,6 +90,8 @@ class Simulation:
         ids = [self._sim.add_body(np.ascontiguousarray(v, dtype=np.float64), material, tuple(p), tuple(q),
                                   (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), False, bool(breakable))
                for v, p, q in zip(bed.vertices, bed.positions, bed.orientations)]
+        if asleep:
+            self._sim.start_asleep(ids)
         return np.asarray(ids, dtype=np.uint64)
 
     # -- running ------------------------------------------------------------------------

@@ -76,3 +76,62 @@ fn a_sleeper_whose_support_goes_away_wakes_and_falls() {
     println!("fallen {fallen:.6} m in {:.4} s, free fall {expected:.6} m", steps as f64 * w.dt());
     assert!(!w.asleep_flags()[ia] && (fallen - expected).abs() < 0.02 * expected, "fallen {fallen}, expected {expected}");
 }
+
+/// A settled pile loaded in a fresh world (as a bed file is: shapes and poses, no contact
+/// history) and started asleep sleeps on with the forces of its overlaps: none moves while
+/// nothing touches it, though its fresh contacts (no tangential springs) leave rocks out of
+/// balance by a fair part of their weight; a rock dropped on it wakes those it reaches. Loaded
+/// awake, the same pile rings on those contacts and stays awake.
+#[test]
+fn a_pile_loaded_asleep_sleeps_on_with_its_forces_until_an_impact_wakes_it() {
+    // Settled elastically (ε = 1, damped by the deposition's contact damping), as a deposition
+    // ends: its forces are those of the loading line, F = K δ, which a fresh world rebuilds from
+    // the overlaps (with ε < 1 a settled contact sits on its unloading line, far below K δ).
+    let mut pile = awake_world(Vec3::new(0.0, 0.0, -9.81));
+    let elastic = pile.add_material(material(1.0, 0.59, 1e-4)).unwrap();
+    pile.add_box(0.35, 0.35, 2.0, elastic);
+    for k in 0..ROCKS {
+        let (i, j, l) = (k % 3, (k / 3) % 3, k / 9);
+        let position = Vec3::new(-0.11 + 0.11 * i as f64, -0.11 + 0.11 * j as f64, 0.07 + 0.12 * l as f64);
+        pile.add_body(BodyDesc { orientation: random_orientation(k as u64), ..body(random_rock(k as u64, 0.1), elastic, position, Vec3::ZERO) }).unwrap();
+    }
+    pile.set_numerical_damping(5.0);
+    pile.set_contact_damping(0.3);
+    pile.step((2.5 / pile.dt()) as usize).unwrap();
+    let loaded = |asleep: bool| {
+        let mut w = World::new(Vec3::new(0.0, 0.0, -9.81));
+        let m = w.add_material(pile.materials()[0].clone()).unwrap();
+        w.add_box(0.35, 0.35, 2.0, m);
+        let ids: Vec<u64> = (0..ROCKS)
+            .map(|k| {
+                let id = pile.body_ids()[k];
+                let desc = BodyDesc { orientation: pile.orientations()[k], ..body(pile.shape(id).unwrap().clone(), m, pile.positions()[k], Vec3::ZERO) };
+                w.add_body(desc).unwrap()
+            })
+            .collect();
+        if asleep {
+            w.start_asleep(&ids).unwrap();
+        }
+        (w, m)
+    };
+    let (mut w, m) = loaded(true);
+    let g = 9.81;
+    let unbalanced: Vec<f64> = (0..ROCKS).map(|i| (w.contact_forces()[i] + w.masses()[i] * Vec3::new(0.0, 0.0, -g)).length() / (w.masses()[i] * g)).collect();
+    println!("imbalance of the loaded rocks, in weights: {unbalanced:.3?}");
+    assert!(unbalanced.iter().any(|&f| f > UNBALANCED_WAKE), "the loaded pile is out of balance without its tangential springs");
+    let start = w.positions().to_vec();
+    w.step((0.05 / w.dt()) as usize).unwrap();
+    assert!(w.asleep_flags().iter().all(|&a| a) && w.positions() == &start[..], "nothing touched the pile: it sleeps on, unmoved");
+    assert!(w.contacts().len() > ROCKS, "the sleepers' contacts keep their forces");
+    let (mut awake, _) = loaded(false);
+    awake.step((0.05 / awake.dt()) as usize).unwrap();
+    let ringing = awake.asleep_flags().iter().filter(|&&a| !a).count();
+    println!("loaded awake: {ringing}/{ROCKS} still awake after 0.05 s");
+    assert!(ringing > ROCKS / 2);
+    let top = w.positions().iter().fold(0.0f64, |z, p| z.max(p.z));
+    w.add_body(body(random_rock(99, 0.15), m, Vec3::new(0.0, 0.0, top + 0.2), Vec3::new(0.0, 0.0, -3.0))).unwrap();
+    w.step((0.1 / w.dt()) as usize).unwrap();
+    let after = w.asleep_flags()[..ROCKS].iter().filter(|&&a| a).count();
+    println!("asleep 0.1 s after a rock fell on the pile: {after}/{ROCKS}");
+    assert!(after < ROCKS - 5);
+}

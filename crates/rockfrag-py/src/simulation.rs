@@ -104,6 +104,12 @@ impl PySimulation {
         self.sim.world.add_body(desc).map_err(value_error)
     }
 
+    /// Put the bodies `ids` to sleep at rest with the forces of their present contacts
+    /// (`World::start_asleep`): a settled bed then costs nothing until an impact wakes it.
+    fn start_asleep(&mut self, ids: Vec<u64>) -> PyResult<()> {
+        self.sim.world.start_asleep(&ids).map_err(value_error)
+    }
+
     /// Add the rigid plane through `point` with outward (into the domain) `normal`; returns its index.
     fn add_plane(&mut self, point: [f64; 3], normal: [f64; 3], material: &PyMaterial) -> PyResult<usize> {
         let material = self.material_id(material)?;
@@ -272,7 +278,7 @@ impl PySimulation {
         d.set_item("tangential_forces", rows(py, contacts.iter().map(|c| c.tangential_force.to_array())))?;
         d.set_item(
             "forces",
-            rows(py, contacts.iter().map(|c| (c.normal * c.normal_force + c.tangential_force).to_array())),
+            rows(py, contacts.iter().map(|c| (c.tangential_force - c.normal * c.normal_force).to_array())),
         )?;
         d.set_item("loading_work", contacts.iter().map(|c| c.loading_work).collect::<Vec<_>>().to_pyarray(py))?;
         Ok(d)

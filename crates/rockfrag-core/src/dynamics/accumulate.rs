@@ -152,13 +152,15 @@ impl World {
             }
         }
         // A sleeper whose support went away (a contact opened under it) or that is pushed
-        // off balance wakes: see `SleepSettings::unbalanced_wake`.
+        // off balance wakes: see `SleepSettings::unbalanced_wake`. One loaded asleep is judged
+        // against the forces it was loaded with (`Bodies::held_at`).
         let (g, unbalanced_wake) = (self.gravity.length(), self.sleep.unbalanced_wake);
         for i in 0..b.len() {
             if b.asleep[i] {
                 let weight = b.masses[i] * g;
-                let unbalanced = (b.forces[i] + b.masses[i] * self.gravity).length() > unbalanced_wake * weight
-                    || b.torques[i].length() > unbalanced_wake * weight * b.radii[i];
+                let (force, torque) = b.held_at[i].unwrap_or((-(b.masses[i] * self.gravity), Vec3::ZERO));
+                let unbalanced = (b.forces[i] - force).length() > unbalanced_wake * weight
+                    || (b.torques[i] - torque).length() > unbalanced_wake * weight * b.radii[i];
                 if unbalanced {
                     b.wake(i);
                 }

@@ -65,6 +65,10 @@ pub struct Bodies {
     pub asleep: Vec<bool>,
     /// Consecutive time spent below the sleep threshold (s).
     pub quiet_time: Vec<f64>,
+    /// For a body put to sleep where it was loaded (`World::start_asleep`): the contact force and
+    /// torque it was left with, against which its forces are judged out of balance; None: the
+    /// balance of a body that fell asleep, F = −m g and τ = 0 (see `sleep`).
+    pub held_at: Vec<Option<(Vec3, Vec3)>>,
     /// Body-frame shapes (centroid at the origin, principal axes).
     pub shapes: Vec<Arc<ConvexPolyhedron>>,
     pub contact_shapes: Vec<Arc<ContactShape>>,
@@ -129,6 +133,7 @@ impl Bodies {
         self.breakable.push(b.breakable);
         self.asleep.push(false);
         self.quiet_time.push(0.0);
+        self.held_at.push(None);
         self.shapes.push(b.shape);
         self.contact_shapes.push(b.contact_shape);
         self.loading_energies.push(0.0);
@@ -157,6 +162,7 @@ impl Bodies {
         self.breakable.remove(i);
         self.asleep.remove(i);
         self.quiet_time.remove(i);
+        self.held_at.remove(i);
         self.shapes.remove(i);
         self.contact_shapes.remove(i);
         self.loading_energies.remove(i);
@@ -174,6 +180,7 @@ impl Bodies {
     pub fn wake(&mut self, i: usize) {
         self.asleep[i] = false;
         self.quiet_time[i] = 0.0;
+        self.held_at[i] = None;
     }
 }
 

@@ -4,7 +4,9 @@
 //! bodies that are asleep or fixed are frozen with their forces kept. A sleeping body wakes
 //! when an awake body moving faster than `wake_speed` touches it (above `speed`, so that the
 //! slight jitter of a resting neighbour does not keep a bed awake), or when the forces on it no
-//! longer balance: |F + m g| > f·m g or |τ| > f·m g r, f = `unbalanced_wake` (a contact
+//! longer balance: |F + m g| > f·m g or |τ| > f·m g r, f = `unbalanced_wake` (for a body loaded
+//! asleep by [`World::start_asleep`](super::World::start_asleep): |F − F_0| and |τ − τ_0|, the
+//! forces it was loaded with), (a contact
 //! under it opened, or a neighbour leans on it), so that no sleeper is left hanging in the air
 //! when its support moves away slowly. This is how the part of a bed that an impact never
 //! reaches costs nothing.
@@ -33,5 +35,31 @@ pub struct SleepSettings {
 impl Default for SleepSettings {
     fn default() -> Self {
         SleepSettings { enabled: true, speed: 1e-3, duration: 0.02, wake_speed: 1e-2, unbalanced_wake: UNBALANCED_WAKE }
+    }
+}
+
+impl super::World {
+    /// Put the bodies `ids` to sleep at rest where they are, with the contact forces of their
+    /// present overlaps: the pairs are rebuilt and every force evaluated once (as the first step
+    /// would), then the bodies stop and sleep, and their contacts with each other stay frozen with
+    /// those forces (see the module documentation). A settled bed loaded this way costs nothing
+    /// until something wakes it: an awake body faster than `wake_speed` touching it, or its
+    /// forces changing by more than `unbalanced_wake` of its weight from those it was loaded with
+    /// (`Bodies::held_at`). Not from its weight: loaded from a bed file, a rock's contacts have
+    /// no tangential springs yet, and the normal forces alone leave it out of balance by 0.3–0.8
+    /// of its weight (quartiles measured on a deposited 96-rock bed; up to 1.5), which the
+    /// awake rock takes up by slipping a few µm (what the deposition's hold shows). Added awake
+    /// instead, a loaded bed rings on those fresh contacts, and every rock is integrated until
+    /// it has been quiet for `duration` (measured: 92 of 96 still awake after 0.1 s).
+    pub fn start_asleep(&mut self, ids: &[super::BodyId]) -> Result<(), super::EngineError> {
+        let indices = ids.iter().map(|&id| self.body_index(id).ok_or(super::EngineError::UnknownBody(id))).collect::<Result<Vec<_>, _>>()?;
+        super::parallel::in_pool(|| self.refresh_forces())?;
+        for i in indices {
+            self.stop(i);
+            let b = &mut self.bodies;
+            b.asleep[i] = true;
+            b.held_at[i] = Some((b.forces[i], b.torques[i]));
+        }
+        Ok(())
     }
 }

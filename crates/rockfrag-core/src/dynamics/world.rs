@@ -524,6 +524,7 @@ impl World {
         if asleep {
             self.stop(i);
             self.bodies.asleep[i] = true;
+            self.bodies.held_at[i] = None;
         } else {
             self.wake(i);
         }

@@ -183,6 +183,7 @@ impl World {
                 if b.quiet_time[i] >= s.duration {
                     self.stop(i);
                     self.bodies.asleep[i] = true;
+                    self.bodies.held_at[i] = None;
                 }
             } else {
                 b.quiet_time[i] = 0.0;
