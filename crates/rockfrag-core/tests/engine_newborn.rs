@@ -6,6 +6,7 @@
 mod engine_common;
 use engine_common::{awake_world, body, material, random_rock};
 use rockfrag_core::breakage::BreakageSettings;
+use rockfrag_core::contact::{ClipNarrowPhase, ContactEnergy};
 use rockfrag_core::dynamics::EnergyPartition;
 use rockfrag_core::material::Material;
 use rockfrag_core::math::Vec3;
@@ -44,6 +45,15 @@ fn a_body_born_overlapping_the_floor_gets_no_loading_work_and_keeps_the_total() 
 
 #[test]
 fn total_energy_is_kept_across_a_breakage_on_the_floor() {
+    breakage_on_the_floor(ContactEnergy::Depth);
+}
+
+#[test]
+fn total_energy_is_kept_across_a_breakage_on_the_floor_with_the_smooth_energy() {
+    breakage_on_the_floor(ContactEnergy::Smooth);
+}
+
+fn breakage_on_the_floor(energy: ContactEnergy) {
     // A 0.3 m rock at 14 m/s onto the floor, no gravity; seeds until one breaks into fragments
     // of ≥ 10 % of its size. Kinetic energy is split exactly (v + ω × r), the springs of the
     // parent's contacts and of the fragments' birth contacts go to `restructured`.
@@ -52,6 +62,7 @@ fn total_energy_is_kept_across_a_breakage_on_the_floor() {
     let mut tried = 0;
     for seed in 0..20 {
         let mut w = awake_world(Vec3::ZERO);
+        w.set_narrow_phase(Box::new(ClipNarrowPhase { energy }));
         let m = w.add_material(ore.clone()).unwrap();
         w.add_plane(Vec3::ZERO, Vec3::Z, m);
         let rock = random_rock(seed, 0.3);
@@ -83,7 +94,7 @@ fn total_energy_is_kept_across_a_breakage_on_the_floor() {
         }
         let e = sim.world.energy();
         let drift = (e.total() - e0.total()) / scale;
-        println!("seed {seed}: {events} breakage(s), {} bodies, restructured {:.4e} J, largest jump at a breakage step {worst_jump:.2e}, drift over 1 ms {drift:.2e} of the initial kinetic energy {scale:.4e} J", sim.world.body_ids().len(), e.restructured);
+        println!("{energy:?}, seed {seed}: {events} breakage(s), {} bodies, restructured {:.4e} J, largest jump at a breakage step {worst_jump:.2e}, drift over 1 ms {drift:.2e} of the initial kinetic energy {scale:.4e} J", sim.world.body_ids().len(), e.restructured);
         assert!(sim.world.body_ids().len() > 2);
         assert!(worst_jump < 1e-3, "the total jumped by {worst_jump} of the kinetic energy at a breakage");
         // Polyhedral contacts are not exactly conservative (the contact normal and point jump

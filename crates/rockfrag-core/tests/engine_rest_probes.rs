@@ -3,7 +3,10 @@
 //! undamped: the largest point speed of a moving body (|v| + |ω| r) must stay ≤ 1e-4 m/s and
 //! the total energy (kinetic, potential, elastic and the dissipated books) must change by at
 //! most 1e-5 of m·g·d (m the moving mass, d = 0.2 m the rocks' size). μ = 0.59, ε = 0.38.
-//! Each probe runs with the polyhedra's contact energies it holds with (`ContactEnergy`).
+//! Each probe runs with the polyhedra's contact energies it holds with (`ContactEnergy`):
+//! `Smooth` holds every probe here, `Depth` all but the rock on a rock (issue #13,
+//! bench/RESULTS.md; two rocks leaning 5 mm apart instead of 1 cm creep with both). A rocking
+//! rock (ε = 1, μ = 0) must keep its energy over 1e5 steps.
 mod engine_common;
 use engine_common::*;
 use rockfrag_core::contact::{ClipNarrowPhase, ContactEnergy, Contactee};
@@ -62,6 +65,24 @@ fn rock_on_a_fixed_rock(seed: u64) -> World {
     w
 }
 
+/// Two 0.2 m rocks standing on the floor 1 cm apart, their long axes tilted 30° from the
+/// vertical towards each other, so that each tips onto the other: an A-frame, each rock on the
+/// floor and on the other.
+fn two_rocks_leaning_on_each_other(seed: u64) -> World {
+    let (mut w, m) = world();
+    w.add_box(2.0, 2.0, 2.0, m);
+    for (side, k) in [(-1.0f64, 0u64), (1.0, 1)] {
+        let tilt = Rot3::from_rotation_y(side * (std::f64::consts::FRAC_PI_2 - 0.52)) * Rot3::from_rotation_x(0.7 * (seed + k) as f64);
+        let shape = random_rock(400 + 10 * seed + k, SIZE);
+        let points: Vec<Vec3> = shape.vertices().iter().map(|v| tilt * *v).collect();
+        let lowest = points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+        let inner = points.iter().map(|p| -side * p.x).fold(f64::NEG_INFINITY, f64::max);
+        let position = Vec3::new(side * (0.005 + inner), 0.0, 1e-4 - lowest);
+        w.add_body(BodyDesc { orientation: tilt, ..body(shape, m, position, Vec3::ZERO) }).unwrap();
+    }
+    w
+}
+
 /// A 0.2 × 0.06 × 0.06 m bar leaning like a ladder between a fixed floor block and a fixed wall
 /// block: both of its contacts are an edge lying on a face.
 fn edge_on_a_face(seed: u64) -> World {
@@ -108,6 +129,13 @@ fn a_rock_on_a_fixed_rock_holds_still_with_the_smooth_energy() {
 }
 
 #[test]
+fn two_rocks_leaning_on_each_other_hold_still() {
+    for energy in [ContactEnergy::Depth, ContactEnergy::Smooth] {
+        probe("two rocks leaning on each other", two_rocks_leaning_on_each_other, 1, energy);
+    }
+}
+
+#[test]
 fn an_edge_lying_on_a_face_holds_still() {
     for energy in [ContactEnergy::Depth, ContactEnergy::Smooth] {
         probe("edge on a face", edge_on_a_face, 2, energy);
@@ -121,3 +149,62 @@ fn a_face_on_a_face_holds_still() {
     }
 }
 
+
+/// Energy of a rocking rock over 1e5 undamped steps, in m·g·d: the worst excursion |E − E₀|
+/// (bounded oscillation of the integrator included) and the drift, the mean of E over the last
+/// 1e4 steps minus that over the first 1e4.
+struct Rocking {
+    worst: f64,
+    drift: f64,
+}
+
+/// A 0.2 m rock settled on a fixed block (or on a wall, the power-consistent control), ε = 1,
+/// μ = 0, then set rocking by a turn of 0.11 rad/s about a horizontal axis and run undamped for
+/// 1e5 steps.
+fn rocking(seed: u64, energy: ContactEnergy, on_a_wall: bool) -> Rocking {
+    let mut w = awake_world(Vec3::new(0.0, 0.0, -G));
+    let m = w.add_material(material(1.0, 0.0, 0.01)).unwrap();
+    w.set_narrow_phase(Box::new(ClipNarrowPhase { energy }));
+    if on_a_wall {
+        w.add_plane(Vec3::ZERO, Vec3::Z, m);
+    } else {
+        w.add_body(fixed(cuboid(1.0, 1.0, 0.4), m, Vec3::new(0.0, 0.0, -0.2), Rot3::IDENTITY)).unwrap();
+    }
+    let id = w.add_body(BodyDesc { orientation: random_orientation(seed), ..body(random_rock(seed, SIZE), m, Vec3::new(0.0, 0.0, 0.13), Vec3::ZERO) }).unwrap();
+    w.set_numerical_damping(10.0);
+    w.step((3.0 / w.dt()) as usize).unwrap();
+    w.set_numerical_damping(0.0);
+    w.set_velocity(id, Vec3::ZERO).unwrap();
+    w.set_angular_velocity(id, Vec3::new(0.1, 0.05, 0.0)).unwrap();
+    let e0 = w.energy().total();
+    let mgd = w.masses()[w.body_index(id).unwrap()] * G * SIZE;
+    let (steps, window) = (100_000, 10_000);
+    let (mut worst, mut first, mut last, mut contacts) = (0.0f64, 0.0, 0.0, 0);
+    for n in 0..steps {
+        w.step_once().unwrap();
+        let e = w.energy().total() - e0;
+        worst = worst.max(e.abs());
+        first += if n < window { e } else { 0.0 };
+        last += if n >= steps - window { e } else { 0.0 };
+        contacts = contacts.max(w.contacts().len());
+    }
+    let r = Rocking { worst: worst / mgd, drift: (last - first) / window as f64 / mgd };
+    let on = if on_a_wall { ", on a wall" } else { "" };
+    println!("rocking rock ({energy:?}{on}), seed {seed}: worst |ΔE| {:.2e}, drift {:.2e} of m g d; up to {contacts} contacts, dt {:.2e} s", r.worst, r.drift, w.dt());
+    r
+}
+
+/// The drift must stay within 1e-6 m g d with the smooth energy; the depth's (up to 2.6e-5)
+/// and the wall's (the power-consistent control, up to 2.8e-6) are printed.
+#[test]
+fn a_rocking_rock_keeps_its_energy_with_the_smooth_energy() {
+    let mut worst = [0.0f64; 3];
+    for seed in 1..=3 {
+        let runs = [rocking(seed, ContactEnergy::Smooth, true), rocking(seed, ContactEnergy::Depth, false), rocking(seed, ContactEnergy::Smooth, false)];
+        for (w, r) in worst.iter_mut().zip(&runs) {
+            *w = w.max(r.drift.abs());
+        }
+    }
+    println!("worst drift of m g d: wall {:.2e}, Depth {:.2e}, Smooth {:.2e}", worst[0], worst[1], worst[2]);
+    assert!(worst[2] <= 1e-6, "smooth energy: worst drift {:.2e} of m g d", worst[2]);
+}

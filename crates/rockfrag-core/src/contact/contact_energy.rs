@@ -10,24 +10,42 @@
 //!   in the 100-rock test, but spins a face-down cube landing on a block at 0.6 rad/s; linear
 //!   depth weights spin it not at all but drift 2 %; these weights: no spin and 0.38 %). Not the
 //!   gradient of any energy: a rock resting on a rock can creep and gain energy (issue #13).
-//! - `Smooth`: the overlap is max(h, δ) with h = (Σ d_k^p)^(1/p) the smooth maximum of the
-//!   clipped depths, and while h is the larger the force is F(h) Σw_k along the reference
-//!   face's normal at the point (Σ w_k = ∂h/∂d_k summed, as against a wall): the wrench
-//!   −∂U(h)/∂q exactly for every incident vertex inside the reference face (its depth is a
-//!   function of the relative pose alone), and for a point where an incident edge crosses a
-//!   side plane up to the slide of that point along the edge (a relative term (n·e)/(m·e), e
-//!   the edge, m the side's normal: none for an edge lying in the face). While the pair keeps
-//!   its reference and incident faces the energy is continuous (points cross the reference
-//!   plane at d_k = 0; max(h, δ) hands over where the two are equal), so resting and rocking
-//!   contacts hold still; it jumps when the faces change and when a point crosses a side plane
-//!   below the reference plane, which tumbling collisions do often (the 100-rock test drifts
-//!   12 % in 1 s instead of 0.4 %). A face flat on a face through N points is N^(2/p) times
-//!   stiffer than a vertex (1.41 for a square); restitution and loading work are the same
-//!   functions of the overlap.
+//! - `Smooth`: h = (Σ d_k^p)^(1/p) is the smooth maximum of the clipped depths. While the
+//!   reference face lies within [`SMOOTH_TILT`] of the facet's axis (a face facet, whose axis
+//!   is its normal, or an edge pair lying almost flat on a face) and δ ≤ h ≤ [`SMOOTH_CAP`] δ,
+//!   the overlap is h and the force F(h) Σw_k acts along the reference face's normal at the
+//!   point (Σ w_k = ∂h/∂d_k summed, as against a wall): the wrench −∂U(h)/∂q exactly for every
+//!   incident vertex inside the reference face (its depth is a function of the relative pose
+//!   alone), and for a point where an incident edge crosses a side plane up to the slide of that
+//!   point along the edge (a relative term (n·e)/(m·e), e the edge, m the side's normal: none
+//!   for an edge lying in the face). Otherwise the overlap is δ (h < δ or a tilted reference
+//!   face) or SMOOTH_CAP·δ (h above it), with the force F(δ) or SMOOTH_CAP·F(SMOOTH_CAP δ)
+//!   along n at the facet's witness point: the exact gradient of U(δ) or U(SMOOTH_CAP δ). The
+//!   energy is continuous while the pair keeps its reference and incident faces (points cross
+//!   the reference plane at d_k = 0; the branches hand over where h = δ and h = SMOOTH_CAP δ),
+//!   so resting and rocking contacts hold still; it jumps when the faces change and where the
+//!   reference face's tilt crosses SMOOTH_TILT, by at most U(SMOOTH_CAP δ) − U(δ). The cap
+//!   bounds h where clipped points lie deep below the reference plane but near a side face,
+//!   far less deep inside the body than their depth (tumbling edge contacts, fragments born
+//!   into their neighbours); the tilt keeps the edge crossings of tumbling rocks on the exact
+//!   gradient of δ. Measured (bench/RESULTS.md, issue #13): 100 rocks (ε = 1, μ = 0) drift
+//!   0.58 % in 1 s (12.4 % with max(h, δ) alone, 0.39 % with `Depth`), a breakage on the floor
+//!   1.7e-3 of the kinetic energy (2.6 with max(h, δ), 1.1e-2 with `Depth`). A face flat on a face through N points is
+//!   N^(2/p) times stiffer than a vertex (1.41 for a square, up to SMOOTH_CAP² = 2);
+//!   restitution and loading work are the same functions of the overlap.
 //!
 //! With no clipped point (edge crossing edge) both use the facet's depth at its witness point.
 use super::contact_geometry::ContactGeometry;
 use super::contact_point::Clipped;
+
+/// Largest ratio of the smooth overlap h to the depth δ (`Smooth`): √2, 16 points equally deep,
+/// so that the contact is at most SMOOTH_CAP² = 2 times stiffer than K, the time step's bound
+/// (`dynamics::time_step`).
+pub const SMOOTH_CAP: f64 = std::f64::consts::SQRT_2;
+
+/// Largest angle between the reference face's normal and the facet's axis for the smooth
+/// overlap (`Smooth`, rad): 3°.
+pub const SMOOTH_TILT: f64 = 3.0 * std::f64::consts::PI / 180.0;
 
 /// How the overlap and the force of two touching polyhedra are formed (module doc).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -36,9 +54,10 @@ pub enum ContactEnergy {
     /// gradient of an energy (resting rocks can creep), the best energy balance in collisions.
     #[default]
     Depth,
-    /// max(h, δ), h the smooth maximum of the clipped points' depths, pushed as the gradient of
-    /// U(h): rests and rocks without pumping energy while the contact keeps its faces; its
-    /// energy jumps when the faces change, which makes tumbling collisions drift far more.
+    /// h, the smooth maximum of the clipped points' depths, bounded to [δ, SMOOTH_CAP δ] and
+    /// pushed as the gradient of U(h) while the reference face lies within SMOOTH_TILT of the
+    /// facet's axis, else δ at the witness point (module doc): rests and rocks without pumping
+    /// energy while the contact keeps its faces; its energy jumps when the faces change.
     Smooth,
 }
 
@@ -49,8 +68,14 @@ impl ContactEnergy {
         match (self, clipped) {
             (ContactEnergy::Depth, Some(c)) => ContactGeometry { point: c.point, ..depth },
             (ContactEnergy::Smooth, Some(c)) => {
-                let smooth = ContactGeometry { normal: c.normal, overlap: c.smooth.overlap(), point: c.point, force_factor: c.smooth.force_factor() };
-                if smooth.overlap >= depth.overlap { smooth } else { depth }
+                let h = c.smooth.overlap();
+                if h < depth.overlap || c.normal.dot(depth.normal) < SMOOTH_TILT.cos() {
+                    depth
+                } else if h <= SMOOTH_CAP * depth.overlap {
+                    ContactGeometry { normal: c.normal, overlap: h, point: c.point, force_factor: c.smooth.force_factor() }
+                } else {
+                    ContactGeometry { overlap: SMOOTH_CAP * depth.overlap, force_factor: SMOOTH_CAP, ..depth }
+                }
             }
             (_, None) => depth,
         }
