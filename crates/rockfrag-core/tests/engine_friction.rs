@@ -2,8 +2,9 @@
 //! with a = g (sin θ − μ cos θ) above.
 mod engine_common;
 use engine_common::*;
-use rockfrag_core::dynamics::TimeStep;
-use rockfrag_core::math::Vec3;
+use rockfrag_core::contact::{ClipNarrowPhase, ContactEnergy};
+use rockfrag_core::dynamics::{BodyDesc, TimeStep};
+use rockfrag_core::math::{Rot3, Vec3};
 
 const G: f64 = 9.81;
 const MU: f64 = 0.59;
@@ -62,4 +63,49 @@ fn contact_damping_leaves_the_sliding_acceleration() {
     let expected = G * (theta.to_radians().sin() - MU * theta.to_radians().cos());
     println!("θ = {theta}°, ζ = 0.3: displacement at 0.3 s {x2:.3e} m, a = {a:.4} m/s², g(sin θ − μ cos θ) = {expected:.4}");
     assert!((a / expected - 1.0).abs() < 0.02, "a = {a} vs {expected}");
+}
+
+/// Down-slope displacement at 0.1 s and 0.3 s and acceleration (as `slide`) of the box on a
+/// fixed 2 × 2 × 0.4 m block instead of the wall (a polyhedron pair, its contact formed by the
+/// smooth energy), started at the static overlap.
+fn slide_on_a_block(theta_deg: f64) -> (f64, f64, f64) {
+    let theta = theta_deg.to_radians();
+    let mut w = awake_world(Vec3::new(G * theta.sin(), 0.0, -G * theta.cos()));
+    w.set_narrow_phase(Box::new(ClipNarrowPhase { energy: ContactEnergy::Smooth }));
+    let m = w.add_material(material(0.38, MU, 0.01)).unwrap();
+    w.add_body(BodyDesc { fixed: true, orientation: Rot3::IDENTITY, ..body(cuboid(2.0, 2.0, 0.4), m, Vec3::new(0.0, 0.0, -0.2), Vec3::ZERO) }).unwrap();
+    // Series springs of the box (size 0.394 m) and the block (1.451 m): K = f_s E L each.
+    let size = |v: f64| (6.0 * v / std::f64::consts::PI).cbrt();
+    let (k_box, k_block) = (0.01 * 52e9 * size(0.032), 0.01 * 52e9 * size(1.6));
+    let k = 1.0 / (1.0 / k_box + 1.0 / k_block);
+    // Four equally deep vertices: h = 4^(1/8) d and F = K h 4^(1/8) = √2 K d.
+    let overlap = 2930.0 * 0.032 * G * theta.cos() / (k * 2f64.sqrt());
+    w.add_body(body(cuboid(0.4, 0.4, 0.2), m, Vec3::new(0.0, 0.0, 0.1 - overlap), Vec3::ZERO)).unwrap();
+    w.set_time_step(TimeStep::Auto { safety: 0.15 }).unwrap();
+    let steps = |t: f64| (t / w.dt()).round() as usize;
+    let (n1, n2) = (steps(0.1), steps(0.3));
+    w.step(n1).unwrap();
+    let (x1, v1, t1) = (w.positions()[1].x, w.velocities()[1].x, w.time());
+    w.step(n2 - n1).unwrap();
+    let (x2, v2, t2) = (w.positions()[1].x, w.velocities()[1].x, w.time());
+    (x1, x2, (v2 - v1) / (t2 - t1))
+}
+
+/// The smooth energy on a polyhedron pair, from the static overlap. With the depth's energy the
+/// box creeps down at θ = atan μ − 1° (0.05 m/s), and after a drop of 1 µm instead of the
+/// static start both energies, and the wall, let it creep at 10° already (bench/RESULTS.md).
+#[test]
+fn a_box_on_a_block_sticks_below_and_slides_above_atan_mu_with_the_smooth_energy() {
+    let critical = MU.atan().to_degrees();
+    for theta in [critical - 1.0, critical + 1.0, 40.0] {
+        let (x1, x2, a) = slide_on_a_block(theta);
+        let expected = G * (theta.to_radians().sin() - MU * theta.to_radians().cos());
+        println!("on a block, θ = {theta:.2}°: displacement at 0.1 s {x1:.3e} m, at 0.3 s {x2:.3e} m, a = {a:.4} m/s², g(sin θ − μ cos θ) = {expected:.4}");
+        if theta < critical {
+            assert!((x2 - x1).abs() < 1e-5, "must stick at {theta}°: moved {} m between 0.1 and 0.3 s", x2 - x1);
+        } else {
+            assert!(x2 > 1e-3, "must slide at {theta}°");
+            assert!((a / expected - 1.0).abs() < 0.02, "at {theta}°: a = {a} vs {expected}");
+        }
+    }
 }
