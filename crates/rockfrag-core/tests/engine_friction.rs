@@ -3,7 +3,7 @@
 mod engine_common;
 use engine_common::*;
 use rockfrag_core::contact::{ClipNarrowPhase, ContactEnergy};
-use rockfrag_core::dynamics::{BodyDesc, TimeStep};
+use rockfrag_core::dynamics::{BodyDesc, TimeStep, World};
 use rockfrag_core::math::{Rot3, Vec3};
 
 const G: f64 = 9.81;
@@ -23,15 +23,20 @@ fn slide(theta_deg: f64, zeta: f64) -> (f64, f64, f64) {
     // A flat face of four vertices: δ = 4^(1/8) d and F = K_nl δ 4^(1/8) (smooth maximum).
     let overlap = mass * G * theta.cos() / (k * 2f64.sqrt());
     w.add_body(body(shape, m, Vec3::new(0.0, 0.0, 0.1 - overlap), Vec3::ZERO)).unwrap();
-    w.set_time_step(TimeStep::Auto { safety: 0.15 }).unwrap();
     w.set_contact_damping(zeta);
+    measure(&mut w, 0)
+}
+
+/// Down-slope displacement of body `i` at 0.1 s and 0.3 s, and its acceleration in between
+/// (after the start-up transient), at the time step 0.15 √(m/K).
+fn measure(w: &mut World, i: usize) -> (f64, f64, f64) {
+    w.set_time_step(TimeStep::Auto { safety: 0.15 }).unwrap();
     let steps = |t: f64| (t / w.dt()).round() as usize;
     let (n1, n2) = (steps(0.1), steps(0.3));
     w.step(n1).unwrap();
-    let (x1, v1, t1) = (w.positions()[0].x, w.velocities()[0].x, w.time());
+    let (x1, v1, t1) = (w.positions()[i].x, w.velocities()[i].x, w.time());
     w.step(n2 - n1).unwrap();
-    let (x2, v2, t2) = (w.positions()[0].x, w.velocities()[0].x, w.time());
-    // Acceleration from the velocity change after the start-up transient.
+    let (x2, v2, t2) = (w.positions()[i].x, w.velocities()[i].x, w.time());
     (x1, x2, (v2 - v1) / (t2 - t1))
 }
 
@@ -81,14 +86,7 @@ fn slide_on_a_block(theta_deg: f64) -> (f64, f64, f64) {
     // Four equally deep vertices: h = 4^(1/8) d and F = K h 4^(1/8) = √2 K d.
     let overlap = 2930.0 * 0.032 * G * theta.cos() / (k * 2f64.sqrt());
     w.add_body(body(cuboid(0.4, 0.4, 0.2), m, Vec3::new(0.0, 0.0, 0.1 - overlap), Vec3::ZERO)).unwrap();
-    w.set_time_step(TimeStep::Auto { safety: 0.15 }).unwrap();
-    let steps = |t: f64| (t / w.dt()).round() as usize;
-    let (n1, n2) = (steps(0.1), steps(0.3));
-    w.step(n1).unwrap();
-    let (x1, v1, t1) = (w.positions()[1].x, w.velocities()[1].x, w.time());
-    w.step(n2 - n1).unwrap();
-    let (x2, v2, t2) = (w.positions()[1].x, w.velocities()[1].x, w.time());
-    (x1, x2, (v2 - v1) / (t2 - t1))
+    measure(&mut w, 1)
 }
 
 /// The smooth energy on a polyhedron pair, from the static overlap. With the depth's energy the
