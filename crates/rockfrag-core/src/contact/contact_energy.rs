@@ -30,8 +30,9 @@
 //!   into their neighbours); the tilt keeps the edge crossings of tumbling rocks on the exact
 //!   gradient of δ. Measured (bench/RESULTS.md, issue #13): 100 rocks (ε = 1, μ = 0) drift
 //!   0.58 % in 1 s (12.4 % with max(h, δ) alone, 0.39 % with `Depth`), a breakage on the floor
-//!   1.7e-3 of the kinetic energy (2.6 with max(h, δ), 1.1e-2 with `Depth`). A face flat on a face through N points is
-//!   N^(2/p) times stiffer than a vertex (1.41 for a square, up to SMOOTH_CAP² = 2);
+//!   1.7e-3 of the kinetic energy (2.6 with max(h, δ), 1.1e-2 with `Depth`); a box on a block
+//!   sticks at atan μ − 1° from rest (with `Depth` it creeps). A face flat on a face through N
+//!   points is N^(2/p) times stiffer than a vertex (1.41 for a square, up to SMOOTH_CAP² = 2);
 //!   restitution and loading work are the same functions of the overlap.
 //!
 //! With no clipped point (edge crossing edge) both use the facet's depth at its witness point.
