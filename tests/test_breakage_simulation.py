@@ -50,3 +50,7 @@ def test_a_weak_block_breaks_with_conserved_mass_and_an_event():
     assert 0 < events[0]["t10"] <= 0.67
     with pytest.raises(ValueError, match="fines"):
         sim.enable_breakage(fines="lose")
+    for name, bad in (("t10_energy", "peak"), ("newborn_loading", "free"), ("generators", "grid"),
+                      ("weights", "random")):
+        with pytest.raises(ValueError, match=f"{name} = \"{bad}\" is not allowed: must be one of"):
+            sim.enable_breakage(**{name: bad})

@@ -97,7 +97,8 @@ def test_fixed_bed_seed_is_kept_and_other_sweep_seed_changes_runs():
     assert not {r.seed for r in other} & {r.seed for r in SweepSpec.from_dict(SWEEP).runs()}
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "scenarios").glob("*.toml")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted((ROOT / "scenarios").rglob("*.toml")),
+                         ids=lambda p: str(p.relative_to(ROOT / "scenarios")))
 def test_shipped_files_are_valid(path):
     import tomllib
     document = tomllib.loads(path.read_text())

@@ -42,3 +42,19 @@ def test_merge_refuses_parts_of_other_sweeps(tmp_path, capsys):
     assert "hold different sweeps" in capsys.readouterr().err
     assert main(["sweep", str(SWEEP), "--out", str(a), "--points", "7", "--quiet"]) == 2
     assert "points [7]: the sweep has grid points 0 … 1" in capsys.readouterr().err
+
+
+def test_repeats_grow_a_sweep_a_few_at_a_time(tmp_path, capsys):
+    out = tmp_path / "grown"
+    assert main(["sweep", str(SWEEP), "--out", str(out), "--repeats", "0", "--quiet"]) == 0
+    first = pd.read_parquet(out / "runs.parquet")
+    assert sorted(first["repeat"]) == [0, 0]
+    # the rest of the repeats later, with the same seeds as the sweep run whole
+    assert main(["sweep", str(SWEEP), "--out", str(out), "--repeats", "1-2", "--quiet"]) == 0
+    index = pd.read_parquet(out / "runs.parquet")
+    assert sorted(index["repeat"]) == [0, 0, 1, 1, 2, 2]
+    from rockfrag.config import load_sweep_file
+    seeds = {r.run_id: r.seed for r in load_sweep_file(SWEEP).runs()}
+    assert all(seeds[i] == s for i, s in zip(index["run_id"], index["seed"]))
+    assert main(["sweep", str(SWEEP), "--out", str(out), "--repeats", "3", "--quiet"]) == 2
+    assert "repeats [3]: the sweep has repeats 0 … 2" in capsys.readouterr().err

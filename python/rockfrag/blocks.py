@@ -116,7 +116,7 @@ class Lineage:
             family.remove(parent)
             children = [int(i) for i in event["fragment_ids"]]
             family.extend(children)
-            self.parents.update({c: parent for c in children})
+            self.parents.update({c: parent for c in children if c != parent})
             self.source.update({c: block for c in children})
             self.events[block].append(event)
             self.first_break.setdefault(block, float(event["time"]))

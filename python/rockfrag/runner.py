@@ -280,7 +280,11 @@ def _enable_breakage(sim: Simulation, scenario: Scenario, block_id: int | None) 
                         min_fragment_fraction=scenario["breakage.min_fragment_fraction"],
                         fines=scenario["breakage.fines"],
                         probe=scenario["breakage.probe"] or not scenario["breakage.enabled"],
-                        check_invariants=scenario["breakage.check_invariants"])
+                        inherit_damage=scenario["breakage.inherit_damage"],
+                        check_invariants=scenario["breakage.check_invariants"],
+                        t10_energy=scenario["breakage.t10_energy"],
+                        newborn_loading=scenario["breakage.newborn_loading"],
+                        generators=scenario["breakage.generators"], weights=scenario["breakage.weights"])
     if block_id is not None:
         sim.track_breakage(block_id)
 

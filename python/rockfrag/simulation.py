@@ -237,20 +237,26 @@ class Simulation:
     def enable_breakage(self, seed: int = 0, energy_partition: str = "compliance",
                         min_fragment_fraction: float = 0.05, fines: str = "absorb",
                         probe: bool = False, inherit_damage: float = 0.0,
-                        check_invariants: bool = False) -> None:
+                        check_invariants: bool = False, t10_energy: str = "crossing",
+                        newborn_loading: str = "adopt", generators: str = "shells",
+                        weights: str = "targets") -> None:
         """Switch the breakage model on (spec §4) for bodies added with ``breakable=True``.
 
         ``seed`` seeds the strength and fragment streams; ``energy_partition`` is
         ``"compliance"`` (a contact's loading work shared by compliance) or ``"full"`` (all of it
         to each body); fragments smaller than ``min_fragment_fraction`` × the block's size are
         not made (``fines = "absorb"``: merged into neighbours, ``"book"``: volume recorded in
-        the event); ``probe`` records E_cum and P but never breaks; fragments start with
+        the event, ``"fragments"``: cut into fragments at the minimum size); ``t10_energy``
+        (``"crossing"`` or ``"event_peak"``), ``newborn_loading`` (``"adopt"`` or ``"charge"``),
+        ``generators`` (``"shells"`` or ``"uniform"``) and ``weights`` (``"targets"`` or
+        ``"equal"``) are the modelling choices of docs/fragmentation.md; ``probe`` records E_cum and P but never breaks; fragments start with
         ``inherit_damage`` × the parent's E_cum. With ``check_invariants`` every breakage is
         checked to conserve mass, volume, linear and angular momentum to 1e-12 relative
         (``rockfrag_core::breakage::invariants``); a miss makes the step raise ValueError naming
         the quantity. A bad value raises ValueError naming it."""
         self._sim.enable_breakage(int(seed), energy_partition, float(min_fragment_fraction), fines,
-                                  bool(probe), float(inherit_damage), bool(check_invariants))
+                                  bool(probe), float(inherit_damage), bool(check_invariants),
+                                  t10_energy, newborn_loading, generators, weights)
 
     def breakage_events(self) -> list[dict]:
         """One dict per breakage: time, parent_id, parent_size, e_cum, t10, contact_point,

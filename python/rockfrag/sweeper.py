@@ -168,7 +168,8 @@ def rebuild_index(spec: SweepSpec, out: str | os.PathLike) -> pd.DataFrame:
 
 def sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike, *, workers: int | None = None,
           scheduler: str | None = None, cluster: str | None = None, retries: int = 3,
-          progress: bool = True, points: list[int] | None = None) -> pd.DataFrame:
+          progress: bool = True, points: list[int] | None = None,
+          repeats: list[int] | None = None) -> pd.DataFrame:
     """Run the sweep ``spec`` (a SweepSpec or a sweep file) into ``out``; return runs.parquet.
 
     Parameters
@@ -190,6 +191,9 @@ def sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike, *, worker
     points : list of int, optional
         Run only these grid points (a part of the sweep: parts run on other machines into
         their own directories are joined by :func:`merge_sweeps`).
+    repeats : list of int, optional
+        Run only these repeats of each point (a study grown a few repeats at a time over all
+        its points; the same command with more repeats resumes it).
 
     Raises
     ------
@@ -208,6 +212,11 @@ def sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike, *, worker
         if bad:
             raise ValueError(f"points {bad}: the sweep has grid points 0 … {grid - 1}")
         runs = [r for r in runs if r.point in set(points)]
+    if repeats is not None:
+        bad = sorted({r for r in repeats if not 0 <= r < spec.repeats})
+        if bad:
+            raise ValueError(f"repeats {bad}: the sweep has repeats 0 … {spec.repeats - 1}")
+        runs = [r for r in runs if r.repeat in set(repeats)]
     pending = [r for r in runs if not is_finished(out / "runs" / r.run_id)]
     rebuild_index(spec, out)
     if not pending:

@@ -3,7 +3,7 @@
 //! the energy total fell by up to 36 % of the run's energy scale at a breakage. `World::replace_body`
 //! now books what the parts do not carry on under `EnergyBalance::restructured`.
 use rockfrag_core::breakage::targets::Targets;
-use rockfrag_core::breakage::{fragment, FinesPolicy};
+use rockfrag_core::breakage::{fragment, CellRules, FinesPolicy};
 use rockfrag_core::dynamics::{BodyDesc, World};
 use rockfrag_core::geometry::{random_rock, RockParams};
 use rockfrag_core::material::Material;
@@ -25,7 +25,7 @@ fn break_once(fines: FinesPolicy, seed: u64) -> (f64, f64, f64, f64) {
     let parent = world.world_shape(id).unwrap();
     let targets = Targets { sizes: vec![0.3, 0.2, 0.15, 0.12, 0.1], fines_fraction: 0.25 };
     let (v, w) = (world.velocities()[i], world.angular_velocities()[i]);
-    let split = fragment(&parent, v, w, parent.vertices()[0], &targets, 0.03, fines, &mut rng::stream(seed, "test", 0)).unwrap();
+    let split = fragment(&parent, v, w, parent.vertices()[0], &targets, 0.03, fines, CellRules::default(), &mut rng::stream(seed, "test", 0)).unwrap();
     let parts = split
         .fragments
         .into_iter()

@@ -145,8 +145,8 @@ fn probe_probability_matches_ordinary_runs() {
 
 #[test]
 fn a_breakage_into_one_piece_leaves_it_unbreakable() {
-    // With a minimum fragment size of 0.99 d every child is absorbed: the "fragment" is the
-    // parent again. It must not break into itself at each later step of the same loading.
+    // With a minimum fragment size of 0.99 d every child is absorbed: nothing splits off. The
+    // cube is left as it is and must not break into itself at each later step of the loading.
     let settings = BreakageSettings { seed: 7, energy_partition: EnergyPartition::Full, min_fragment_fraction: 0.99, ..Default::default() };
     let (mut sim, ids) = drops(vec![cube(0.02); 50], 13.4, settings);
     sim.run(6e-4).unwrap();
@@ -155,9 +155,11 @@ fn a_breakage_into_one_piece_leaves_it_unbreakable() {
     let world = &sim.world;
     for e in events {
         assert!(ids.contains(&e.parent_id), "only the original cubes break, not their one-piece fragments: {e:?}");
-        assert_eq!(e.fragment_ids.len(), 1);
-        let k = world.body_index(e.fragment_ids[0]).unwrap();
+        // Left as it was (same body, its contacts kept), and unbreakable from then on.
+        assert_eq!(e.fragment_ids, vec![e.parent_id]);
+        let k = world.body_index(e.parent_id).unwrap();
         assert!(!world.breakable_flags()[k]);
     }
+    assert_eq!(world.body_ids().len(), 50, "no body replaced");
     println!("{} of 50 cubes broke into one piece each", events.len());
 }

@@ -1,6 +1,6 @@
 //! The fragmenter (spec §4): exact conservation at breakage, no overlaps, and fragment
 //! statistics that follow the progeny curve.
-use rockfrag_core::breakage::{fragment, target_sizes, FinesPolicy, Fragmentation, ProgenyCurve};
+use rockfrag_core::breakage::{fragment, target_sizes, CellRules, FinesPolicy, Fragmentation, ProgenyCurve};
 use rockfrag_core::geometry::{random_rock, ConvexPolyhedron, RockParams};
 use rockfrag_core::material::BreakageParams;
 use rockfrag_core::math::Vec3;
@@ -23,7 +23,7 @@ fn break_once(seed: u64, t10: f64, fines: FinesPolicy) -> (ConvexPolyhedron, Pro
     let mut r = rng::stream(seed, "fragments", 0);
     let targets = target_sizes(&curve, p.volume(), min_size, &mut r);
     let (v, w) = (Vec3::new(0.3, -1.2, -4.0), Vec3::new(5.0, -2.0, 9.0));
-    let f = fragment(&p, v, w, lowest_vertex(&p), &targets, min_size, fines, &mut r).unwrap();
+    let f = fragment(&p, v, w, lowest_vertex(&p), &targets, min_size, fines, CellRules::default(), &mut r).unwrap();
     (p, curve, f, targets.fines_fraction)
 }
 

@@ -4,7 +4,7 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use rockfrag_core::breakage::{self, BreakageSettings, FinesPolicy, ProgenyCurve};
+use rockfrag_core::breakage::{self, BreakageSettings, CellWeights, FinesPolicy, GeneratorLayout, NewbornLoading, ProgenyCurve, T10Energy};
 use rockfrag_core::dynamics::EnergyPartition;
 use rockfrag_core::simulation::Simulation;
 use rockfrag_core::material::{BreakageParams, TnCoefficient};
@@ -178,22 +178,31 @@ fn breakage_progeny<'py>(
     Ok((PyArray1::from_vec(py, x), PyArray1::from_vec(py, y)))
 }
 
-/// The partition named `name` ("compliance" or "full").
-pub fn energy_partition(name: &str) -> PyResult<EnergyPartition> {
-    match name {
-        "compliance" => Ok(EnergyPartition::Compliance),
-        "full" => Ok(EnergyPartition::Full),
-        _ => Err(PyValueError::new_err(format!("energy_partition = {name:?} is not allowed: must be \"compliance\" or \"full\""))),
-    }
+/// The value of `options` named `name`, or an error naming the setting and what it allows.
+fn choice<T: Copy>(setting: &str, name: &str, options: &[(&str, T)]) -> PyResult<T> {
+    options.iter().find(|(n, _)| *n == name).map(|&(_, v)| v).ok_or_else(|| {
+        let allowed: Vec<String> = options.iter().map(|(n, _)| format!("{n:?}")).collect();
+        PyValueError::new_err(format!("{setting} = {name:?} is not allowed: must be one of {}", allowed.join(", ")))
+    })
 }
 
-/// The fines policy named `name` ("absorb" or "book").
+/// The partition named `name` ("compliance" or "full").
+pub fn energy_partition(name: &str) -> PyResult<EnergyPartition> {
+    choice("energy_partition", name, &[("compliance", EnergyPartition::Compliance), ("full", EnergyPartition::Full)])
+}
+
+/// The fines policy named `name` ("absorb", "book" or "fragments").
 pub fn fines_policy(name: &str) -> PyResult<FinesPolicy> {
-    match name {
-        "absorb" => Ok(FinesPolicy::Absorb),
-        "book" => Ok(FinesPolicy::Book),
-        _ => Err(PyValueError::new_err(format!("fines = {name:?} is not allowed: must be \"absorb\" or \"book\""))),
-    }
+    choice("fines", name, &[("absorb", FinesPolicy::Absorb), ("book", FinesPolicy::Book), ("fragments", FinesPolicy::Fragments)])
+}
+
+/// The modelling choices of `rockfrag.Simulation.enable_breakage` (strings as in `[breakage]`).
+pub struct Choices<'a> {
+    pub fines: &'a str,
+    pub t10_energy: &'a str,
+    pub newborn_loading: &'a str,
+    pub generators: &'a str,
+    pub weights: &'a str,
 }
 
 /// `Simulation.enable_breakage(...)`: switch the breakage model on with these settings.
@@ -203,7 +212,7 @@ pub fn enable_breakage(
     seed: u64,
     energy_partition: &str,
     min_fragment_fraction: f64,
-    fines: &str,
+    choices: Choices,
     probe: bool,
     inherit_damage: f64,
     check_invariants: bool,
@@ -212,7 +221,11 @@ pub fn enable_breakage(
         seed,
         energy_partition: self::energy_partition(energy_partition)?,
         min_fragment_fraction,
-        fines: fines_policy(fines)?,
+        fines: fines_policy(choices.fines)?,
+        t10_energy: choice("t10_energy", choices.t10_energy, &[("crossing", T10Energy::Crossing), ("event_peak", T10Energy::EventPeak)])?,
+        newborn_loading: choice("newborn_loading", choices.newborn_loading, &[("adopt", NewbornLoading::Adopt), ("charge", NewbornLoading::Charge)])?,
+        generators: choice("generators", choices.generators, &[("shells", GeneratorLayout::Shells), ("uniform", GeneratorLayout::Uniform)])?,
+        weights: choice("weights", choices.weights, &[("targets", CellWeights::Targets), ("equal", CellWeights::Equal)])?,
         probe,
         inherit_damage,
         check_invariants,

@@ -45,6 +45,11 @@ class AnalysisSettings:
         Seed of the bootstrap.
     plane : str
         Projection plane of the force-chain picture.
+    fines : {"include", "ignore"}
+        Booked fines (``breakage.fines = "book"``) in the gradings and B_r: counted as passing
+        below the cutoff (``"include"``), or left out and the gradings normalised by the mass
+        of the simulated fragments (``"ignore"``: the study's "values lower than such limit are
+        ignored").
     """
 
     cutoff_fraction: float = 0.05
@@ -54,8 +59,11 @@ class AnalysisSettings:
     n_bootstrap: int = 1000
     seed: int = 0
     plane: str = "xz"
+    fines: str = "include"
 
     def __post_init__(self):
+        if self.fines not in FINES_TREATMENTS:
+            raise ValueError(f"fines = {self.fines!r}: must be one of {', '.join(FINES_TREATMENTS)}")
         breakage_potential(self.cutoff_fraction, self.ultimate, self.alpha)  # checks those three
         if not 0 < self.confidence < 1:
             raise ValueError(f"confidence = {self.confidence!r}: must be between 0 and 1")
@@ -87,6 +95,9 @@ class AnalysisResult:
 
 _KEYS = ["point", "block_size", "drop_height", "bed_size"]
 
+#: How the gradings treat booked fines (:class:`AnalysisSettings` ``fines``).
+FINES_TREATMENTS = ("include", "ignore")
+
 
 def _with_fines(fragments: pd.DataFrame, run) -> pd.DataFrame:
     """The fragments plus the mass booked as fines (``fines = "book"``), as one row below the
@@ -100,15 +111,16 @@ def _with_fines(fragments: pd.DataFrame, run) -> pd.DataFrame:
     return pd.concat([fragments, pd.DataFrame({"size": [0.5 * d_min], "mass": [fines]})], ignore_index=True)
 
 
-def read_fragments(sweep: Sweep, notes: list[str]) -> dict[str, pd.DataFrame]:
-    """fragments.parquet of every run that has one, with its booked fines (missing ones are
-    noted, not fatal)."""
+def read_fragments(sweep: Sweep, notes: list[str], fines: str = "include") -> dict[str, pd.DataFrame]:
+    """fragments.parquet of every run that has one, with its booked fines unless ``fines`` is
+    ``"ignore"`` (missing ones are noted, not fatal)."""
     out, missing = {}, []
     for _, run in tqdm(sweep.runs.iterrows(), total=len(sweep.runs), desc="fragments",
                        unit="run", disable=None):
         path = run["run_dir"] / "fragments.parquet"
         if path.is_file():
-            out[run["run_id"]] = _with_fines(pd.read_parquet(path, columns=["size", "mass"]), run)
+            frag = pd.read_parquet(path, columns=["size", "mass"])
+            out[run["run_id"]] = _with_fines(frag, run) if fines == "include" else frag
         else:
             missing.append(str(run["run_id"]))
     if missing:
@@ -136,16 +148,19 @@ def run_breakage_table(sweep: Sweep, fragments: dict, settings: AnalysisSettings
 
 
 def breakage_points_table(run_table: pd.DataFrame) -> pd.DataFrame:
-    """Per grid point: mean B_r over all runs (unbroken count 0) and over the broken runs (± SE)."""
+    """Per grid point: mean B_r over all runs (unbroken count 0) and over the broken runs (± SE),
+    and the mean fragment count of the broken runs."""
     rows = []
     for point, g in run_table.groupby("point", sort=True):
         b = g.loc[g["broke"], "relative_breakage"].to_numpy(float)
         rows.append({**{k: g[k].iloc[0] for k in _KEYS}, "n_runs": len(g), "n_broken": b.size,
                      "br_mean_all": g["relative_breakage"].mean(),
                      "br_mean_broken": b.mean() if b.size else np.nan,
-                     "br_se_broken": b.std(ddof=1) / np.sqrt(b.size) if b.size > 1 else np.nan})
+                     "br_se_broken": b.std(ddof=1) / np.sqrt(b.size) if b.size > 1 else np.nan,
+                     "fragments_mean_broken": (g.loc[g["broke"], "n_fragments"].mean()
+                                               if b.size else np.nan)})
     return pd.DataFrame(rows, columns=[*_KEYS, "n_runs", "n_broken", "br_mean_all",
-                                       "br_mean_broken", "br_se_broken"])
+                                       "br_mean_broken", "br_se_broken", "fragments_mean_broken"])
 
 
 def passing_curves(sweep: Sweep, fragments: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -238,7 +253,7 @@ def analyze_sweep(sweep_dir, out_dir=None, settings: AnalysisSettings | None = N
                         "probability"]].assign(
         **fit_residuals(fit, points["sqrt_velocity_ratio"], points["size_ratio"],
                         points["broken"], points["repeats"]))
-    fragments = read_fragments(sweep, notes)
+    fragments = read_fragments(sweep, notes, settings.fines)
     runs_br = run_breakage_table(sweep, fragments, settings)
     br_points = breakage_points_table(runs_br)
     curves, grading = passing_curves(sweep, fragments)

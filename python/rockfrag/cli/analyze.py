@@ -1,4 +1,6 @@
-"""``rockfrag analyze SWEEP_DIR [--out DIR]``: tables, figures, k.json and report.html of a sweep."""
+"""``rockfrag analyze SWEEP_DIR [--out DIR]``: tables, figures, k.json and report.html of a sweep;
+``rockfrag analyze --compare LABEL=SWEEP_DIR ... --out DIR``: sweeps of one grid that differ in a
+setting, compared per value (:mod:`rockfrag.analysis.sensitivity`)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -14,7 +16,12 @@ def register(subparsers) -> None:
         description="Analyse a sweep directory (docs/results.md) and write tables/ (CSV and "
         "Parquet), figures/ (PNG and SVG), k.json (use with `rockfrag model ... --k-file`) and "
         "report.html (self-contained).")
-    p.add_argument("sweep_dir", type=Path, metavar="SWEEP_DIR", help="the sweep directory")
+    p.add_argument("sweep_dir", type=Path, nargs="?", metavar="SWEEP_DIR", help="the sweep directory")
+    p.add_argument("--compare", nargs="+", metavar="LABEL=SWEEP_DIR", default=None,
+                   help="instead of one sweep: compare sweeps of the same grid that differ in one "
+                   "setting (per value and point P with its Wilson interval and the model, fragment "
+                   "count, d10/d50/d60, Cu, B_r with both ultimate gradings, trends with h, passing "
+                   "curves) into --out")
     p.add_argument("--out", type=Path, default=None,
                    help="output directory (default SWEEP_DIR/analysis)")
     p.add_argument("--cutoff", type=float, default=0.05,
@@ -28,16 +35,25 @@ def register(subparsers) -> None:
                    help="bootstrap resamples over runs for the interval of k (default 1000, 0: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the bootstrap (default 0)")
     p.add_argument("--plane", default="xz", help="projection of the force-chain picture (default xz)")
+    p.add_argument("--fines", choices=("include", "ignore"), default="include",
+                   help="booked fines (breakage.fines = \"book\") in the gradings and B_r: counted "
+                   "below the cutoff, or ignored as in the study (default include)")
     p.set_defaults(func=_cmd_analyze)
 
 
 def _cmd_analyze(args) -> int:
     from rockfrag.analysis.pipeline import AnalysisSettings, analyze_sweep
+    from rockfrag.cli.errors import print_problems
+
+    if (args.sweep_dir is None) == (args.compare is None):
+        return print_problems(ValueError("give either SWEEP_DIR or --compare LABEL=SWEEP_DIR ..."))
+    if args.compare is not None:
+        return _cmd_compare(args)
 
     def compute():
         settings = AnalysisSettings(cutoff_fraction=args.cutoff, ultimate=args.ultimate,
                                     alpha=args.alpha, n_bootstrap=args.bootstrap,
-                                    seed=args.seed, plane=args.plane)
+                                    seed=args.seed, plane=args.plane, fines=args.fines)
         return analyze_sweep(args.sweep_dir, args.out, settings)
     result, ok = call_reporting(compute)
     if not ok:
@@ -52,4 +68,33 @@ def _cmd_analyze(args) -> int:
           f"{result.out_dir / 'report.html'}"
           + (f"; k file: {k_file} (rockfrag model ... --k-file {k_file})"
              if k_file in result.files else ""))
+    return 0
+
+
+def _cmd_compare(args) -> int:
+    from rockfrag.analysis.pipeline import AnalysisSettings
+    from rockfrag.analysis.sensitivity import compare_sweeps
+    from rockfrag.cli.errors import print_problems
+
+    sweeps = {}
+    for item in args.compare:
+        label, sep, path = item.partition("=")
+        if not sep or not label or not path:
+            return print_problems(ValueError(f"--compare {item!r}: give LABEL=SWEEP_DIR"))
+        sweeps[label] = Path(path)
+    if args.out is None:
+        return print_problems(ValueError("--compare needs --out DIR"))
+
+    def compute():
+        settings = AnalysisSettings(cutoff_fraction=args.cutoff, alpha=args.alpha, n_bootstrap=0,
+                                    fines=args.fines)
+        return compare_sweeps(sweeps, args.out, settings)
+    tables, ok = call_reporting(compute)
+    if not ok:
+        return EXIT_BAD_INPUT
+    import pandas as pd
+    with pd.option_context("display.width", 200, "display.max_columns", 30):
+        print(tables["comparison"].to_string(index=False, float_format=lambda x: f"{x:.3g}"))
+        print(tables["trends"].to_string(index=False, float_format=lambda x: f"{x:.3g}"))
+    print(f"wrote comparison, trends, passing_curves (CSV, Parquet) and figures to {args.out}")
     return 0

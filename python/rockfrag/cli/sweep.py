@@ -24,6 +24,9 @@ def register(subparsers) -> None:
     p.add_argument("--points", metavar="LIST", type=point_list,
                    help="run only these grid points, e.g. 0-5,8 (a part of the sweep; join parts "
                    "run elsewhere with `rockfrag merge`)")
+    p.add_argument("--repeats", metavar="LIST", type=point_list,
+                   help="run only these repeats of each point, e.g. 0-2 (grow a study a few repeats "
+                   "at a time; the same command with more repeats resumes it)")
     p.set_defaults(func=_sweep)
 
 
@@ -50,7 +53,8 @@ def _sweep(args) -> int:
     try:
         spec = load_sweep_file(args.sweep)
         index = sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler, cluster=args.cluster,
-                      retries=args.retries, progress=not args.quiet, points=args.points)
+                      retries=args.retries, progress=not args.quiet, points=args.points,
+                      repeats=args.repeats)
     except ConfigError as err:
         return print_problems(err)
     except SweepError as err:

@@ -207,8 +207,25 @@ KEYS: tuple[Key, ...] = (
         "shared: in proportion to compliance, or in full to each body", choices=("compliance", "full")),
     Key("breakage", "min_fragment_fraction", float, 0.05, "-", "smallest simulated fragment, as a "
         "fraction of the parent size", Range(0.0, 1.0, low_open=True, high_open=True)),
-    Key("breakage", "fines", str, "absorb", "-", "material below the smallest fragment: absorbed "
-        "into the nearest fragments or booked as fines", choices=("absorb", "book")),
+    Key("breakage", "fines", str, "absorb", "-", "material finer than the smallest fragment: "
+        "\"absorb\" shares it out to the fragments, \"book\" reports it as fines mass (fragments "
+        "shrunk), \"fragments\" cuts it into fragments at the minimum size (docs/fragmentation.md)",
+        choices=("absorb", "book", "fragments")),
+    Key("breakage", "t10_energy", str, "crossing", "-", "energy that sets t10 and the progeny: E_cum "
+        "at the instant P(E_cum) first exceeds U (\"crossing\"), or at the peak of the stressing event "
+        "that broke the body, the body breaking when it starts to unload (\"event_peak\")",
+        choices=("crossing", "event_peak")),
+    Key("breakage", "newborn_loading", str, "adopt", "-", "how fragments enter the overlaps they are "
+        "born into: adopted without loading work (\"adopt\"), or charged with its loading work ½ K δ² "
+        "as E_cum (\"charge\")", choices=("adopt", "charge")),
+    Key("breakage", "inherit_damage", float, 0.0, "-", "share of the parent's E_cum a fragment starts "
+        "with (0: fresh)", Range(0.0, 1.0)),
+    Key("breakage", "generators", str, "shells", "-", "Laguerre generators of the fragments: in volume "
+        "shells around the contact point, smallest fragments nearest (\"shells\"), or uniform in the "
+        "parent (\"uniform\")", choices=("shells", "uniform")),
+    Key("breakage", "weights", str, "targets", "-", "Laguerre weights: the targets' r² iterated to the "
+        "target volumes (\"targets\"), or all zero, a Voronoi tessellation (\"equal\")",
+        choices=("targets", "equal")),
     Key("breakage", "probe", bool, False, "-", "probe mode: record E_cum and P but never break"),
     Key("breakage", "bed_breakable", bool, False, "-", "whether bed rocks can break too"),
     Key("breakage", "check_invariants", bool, False, "-", "check at every breakage that mass, volume, "

@@ -18,12 +18,14 @@ pub struct Damage {
     pub peak: f64,
     /// Strength U in [0, 1): the body breaks at the first instant P(E_cum) > U.
     pub strength: f64,
+    /// e_c of the last update (J/kg): whether the load is still rising.
+    pub last: f64,
 }
 
 impl Damage {
     /// Undamaged, with strength `strength`.
     pub fn new(strength: f64) -> Self {
-        Damage { e_cum: 0.0, peak: 0.0, strength }
+        Damage { e_cum: 0.0, peak: 0.0, strength, last: 0.0 }
     }
 
     /// Undamaged, with the strength U ~ Uniform(0, 1) of `rng::stream(seed, "strength", body_id)`.
@@ -34,6 +36,7 @@ impl Damage {
     /// Advance by one step with the current specific contact energy `e_c` and minimum energy
     /// `e_min` (J/kg); returns the increment of E_cum.
     pub fn update(&mut self, e_c: f64, e_min: f64) -> f64 {
+        self.last = e_c;
         if e_c < e_min {
             self.peak = 0.0;
             return 0.0;
@@ -46,6 +49,15 @@ impl Damage {
         } else {
             0.0
         }
+    }
+
+    /// Start from a loading already under way: E_cum grows by `e_c` (J/kg, the specific work
+    /// of the overlaps a newborn fragment is charged with) and the peak of the current event is
+    /// `e_c`, so the rest of the event adds only what exceeds it.
+    pub fn charge(&mut self, e_c: f64) {
+        self.e_cum += e_c;
+        self.peak = e_c;
+        self.last = e_c;
     }
 
     /// P(E_cum) for a body of size `size` (m).
@@ -87,6 +99,18 @@ mod tests {
             r.update(e, 100.0);
         }
         assert!((r.e_cum - 300.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_charged_body_counts_its_birth_work_once() {
+        let mut d = Damage::new(0.5);
+        d.charge(250.0);
+        assert_eq!(d.e_cum, 250.0);
+        // The event goes on to 300: only the 50 above the charged peak is added.
+        for e in [260.0, 300.0, 200.0, 50.0] {
+            d.update(e, 100.0);
+        }
+        assert!((d.e_cum - 300.0).abs() < 1e-12, "{}", d.e_cum);
     }
 
     #[test]

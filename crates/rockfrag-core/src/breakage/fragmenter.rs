@@ -6,33 +6,25 @@
 //!    consecutive volume shells around it (fragment k's generator is a random candidate of the
 //!    shell whose volume fraction equals its target's), so small fragments sit near the contact
 //!    point and large ones far from it.
+//!    ([`GeneratorLayout::Uniform`] instead takes uniform points: no size gradient.)
 //! 3. Weights start at w_k = r_k² (r_k the target's equivalent radius: larger targets push their
 //!    power bisectors outward) and are iterated, w_k += r_k² − r_k,actual², keeping the iterate
 //!    with the smallest total volume error. Generators stay put: moving them to their cells'
 //!    centroids (Lloyd-type relaxation) was measured to spread the small fragments away from the
-//!    contact point and to match the progeny curve less well.
+//!    contact point and to match the progeny curve less well. ([`CellWeights::Equal`]: all zero,
+//!    a plain Voronoi tessellation.)
 //! 4. Cells smaller than the minimum fragment size (and empty cells) are merged into their
 //!    neighbours by re-tessellating without their generators: the union of two adjacent convex
 //!    cells is not convex in general, while a Laguerre tessellation with one generator fewer
 //!    still partitions the parent exactly, so Σ cell volumes = parent volume to round-off.
 //! 5. Kinematics: each fragment gets v_parent + ω × (x_frag − x_parent) and ω, which conserves
 //!    linear and angular momentum (orbital + spin, by the parallel-axis theorem) exactly.
+use super::choices::{CellWeights, FinesPolicy, GeneratorLayout};
 use super::targets::Targets;
 use crate::geometry::{laguerre_cells, ConvexPolyhedron};
 use crate::math::Vec3;
 use rand::{Rng, RngExt};
 use std::f64::consts::PI;
-
-/// What happens to material finer than the minimum fragment size.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FinesPolicy {
-    /// The fines volume is shared out to the fragments (mass and volume of the bodies are
-    /// conserved exactly). Default.
-    Absorb,
-    /// The fines are booked: every fragment is shrunk about its centroid by the same factor so
-    /// the bodies hold (1 − fines fraction) of the parent; the rest is reported as fines.
-    Book,
-}
 
 /// Number of weight iterations of the tessellation.
 const WEIGHT_ITERATIONS: usize = 12;
@@ -57,9 +49,22 @@ pub struct Fragmentation {
     pub fines_volume: f64,
 }
 
+/// The generator layout and the weights of the tessellation (see [`GeneratorLayout`],
+/// [`CellWeights`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CellRules {
+    /// Where the generators go.
+    pub generators: GeneratorLayout,
+    /// How the cells are weighted.
+    pub weights: CellWeights,
+}
+
 /// Split `parent` (world frame; moving with `velocity` at its centroid and `angular_velocity`)
-/// into fragments of about the `targets` sizes, concentrated at `contact_point`.
-/// `min_size` is the minimum fragment size (m): no cell smaller than it is kept.
+/// into fragments of about the `targets` sizes, concentrated at `contact_point`, by `rules`.
+/// `min_size` is the minimum fragment size (m): no cell smaller than it is kept. With
+/// [`FinesPolicy::Fragments`] the targets already hold the cutoff-size fragments
+/// ([`Targets::with_cutoff_fragments`]) and what is left of the fines is absorbed.
+#[allow(clippy::too_many_arguments)]
 pub fn fragment<R: Rng>(
     parent: &ConvexPolyhedron,
     velocity: Vec3,
@@ -68,16 +73,17 @@ pub fn fragment<R: Rng>(
     targets: &Targets,
     min_size: f64,
     fines: FinesPolicy,
+    rules: CellRules,
     rng: &mut R,
 ) -> Result<Fragmentation, String> {
     let volume = parent.volume();
     let cells = if targets.sizes.len() < 2 {
         vec![parent.clone()]
     } else {
-        tessellate(parent, contact_point, &targets.sizes, min_size, rng)?
+        tessellate(parent, contact_point, &targets.sizes, min_size, rules, rng)?
     };
     let (shrink, fines_volume) = match fines {
-        FinesPolicy::Absorb => (1.0, 0.0),
+        FinesPolicy::Absorb | FinesPolicy::Fragments => (1.0, 0.0),
         FinesPolicy::Book => ((1.0 - targets.fines_fraction).cbrt(), targets.fines_fraction * volume),
     };
     let x_parent = parent.centroid();
@@ -99,6 +105,7 @@ fn tessellate<R: Rng>(
     contact_point: Vec3,
     sizes: &[f64],
     min_size: f64,
+    rules: CellRules,
     rng: &mut R,
 ) -> Result<Vec<ConvexPolyhedron>, String> {
     let volume = parent.volume();
@@ -106,21 +113,28 @@ fn tessellate<R: Rng>(
     let mut target: Vec<f64> = sizes.iter().rev().map(|d| PI / 6.0 * d * d * d).collect();
     let scale = volume / target.iter().sum::<f64>();
     target.iter_mut().for_each(|v| *v *= scale);
-    let points = shell_generators(parent, contact_point, &target, rng);
+    let points = match rules.generators {
+        GeneratorLayout::Shells => shell_generators(parent, contact_point, &target, rng),
+        GeneratorLayout::Uniform => uniform_points(parent, target.len(), rng),
+    };
     let radius2 = |v: f64| (3.0 * v / (4.0 * PI)).cbrt().powi(2);
-    let mut weights: Vec<f64> = target.iter().map(|&v| radius2(v)).collect();
+    let (mut weights, iterations): (Vec<f64>, usize) = match rules.weights {
+        CellWeights::Targets => (target.iter().map(|&v| radius2(v)).collect(), WEIGHT_ITERATIONS),
+        CellWeights::Equal => (vec![0.0; target.len()], 1),
+    };
+    let iterate = rules.weights == CellWeights::Targets;
     let cells_of = |p: &[Vec3], w: &[f64]| laguerre_cells(parent, p, w).map_err(|e| format!("fragmenter: {e}"));
     let mut best: Option<(f64, Vec<Vec3>, Vec<f64>)> = None;
-    for _ in 0..WEIGHT_ITERATIONS {
+    for _ in 0..iterations {
         let cells = cells_of(&points, &weights)?;
-        let mut error = 0.0;
-        for (k, cell) in cells.iter().enumerate() {
-            let actual = cell.as_ref().map_or(0.0, |c| c.volume());
-            error += (actual - target[k]).abs();
-            weights[k] += radius2(target[k]) - radius2(actual);
-        }
+        let actual: Vec<f64> = cells.iter().map(|c| c.as_ref().map_or(0.0, |c| c.volume())).collect();
+        let error: f64 = actual.iter().zip(&target).map(|(a, t)| (a - t).abs()).sum();
+        // The weights that gave this error (kept before they are updated).
         if best.as_ref().is_none_or(|b| error < b.0) {
             best = Some((error, points.clone(), weights.clone()));
+        }
+        if iterate {
+            weights.iter_mut().zip(actual.iter().zip(&target)).for_each(|(w, (&a, &t))| *w += radius2(t) - radius2(a));
         }
     }
     let (_, mut points, mut weights) = best.expect("at least one iteration");

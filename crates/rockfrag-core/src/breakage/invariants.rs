@@ -119,7 +119,7 @@ impl Before {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::breakage::fragmenter::{fragment, FinesPolicy};
+    use crate::breakage::{fragment, CellRules, FinesPolicy};
     use crate::breakage::targets::Targets;
     use crate::dynamics::BodyDesc;
     use crate::geometry::{random_rock, RockParams};
@@ -146,7 +146,7 @@ mod tests {
         let parent = world.world_shape(id).unwrap();
         let mut r = rng::stream(seed, "test", 0);
         let (v, w) = (world.velocities()[i], world.angular_velocities()[i]);
-        let split = fragment(&parent, v, w, parent.vertices()[0], &targets, 0.02, fines, &mut r).unwrap();
+        let split = fragment(&parent, v, w, parent.vertices()[0], &targets, 0.02, fines, CellRules::default(), &mut r).unwrap();
         let parts = split
             .fragments
             .into_iter()

@@ -10,6 +10,8 @@
 //! - [`model`]: the model inside a simulation (damage per step, breakage, events, E_cum(t)).
 //! - [`invariants`]: the conservation checks of a breakage (mass, volume, momenta), on request.
 //! - [`damage`]: the per-body damage state machine (E_cum with the loading-peak rule, strength U).
+//! - [`choices`]: the open modelling choices of the breakage step, each a setting with its source.
+pub mod choices;
 pub mod damage;
 pub mod formulas;
 pub mod fragmenter;
@@ -20,7 +22,8 @@ pub mod progeny;
 pub mod targets;
 
 pub use damage::Damage;
-pub use fragmenter::{fragment, FinesPolicy, Fragment, Fragmentation};
+pub use choices::{CellWeights, FinesPolicy, GeneratorLayout, NewbornLoading, T10Energy};
+pub use fragmenter::{fragment, CellRules, Fragment, Fragmentation};
 pub use formulas::{breakage_probability, minimum_energy, t10, tn};
 pub use model::{BodyDamage, BreakageEvent, BreakageModel, BreakageSettings};
 pub use progeny::ProgenyCurve;

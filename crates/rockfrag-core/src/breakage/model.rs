@@ -1,9 +1,10 @@
 //! The breakage model inside a running simulation (spec §4): per-step damage accumulation of
 //! every breakable body, the breakage decision, replacement of a broken body by its fragments,
 //! the event log, and the E_cum(t) record of the tracked block.
+use super::choices::{CellWeights, FinesPolicy, GeneratorLayout, NewbornLoading, T10Energy};
 use super::damage::Damage;
 use super::formulas::{minimum_energy, t10};
-use super::fragmenter::{fragment, FinesPolicy};
+use super::fragmenter::{fragment, CellRules};
 use super::invariants::Before;
 use super::progeny::ProgenyCurve;
 use super::targets::target_sizes;
@@ -24,6 +25,14 @@ pub struct BreakageSettings {
     pub min_fragment_fraction: f64,
     /// What happens to material finer than the minimum fragment size.
     pub fines: FinesPolicy,
+    /// Which energy sets t10 and the progeny.
+    pub t10_energy: T10Energy,
+    /// How newborn fragments enter the contacts they are born into.
+    pub newborn_loading: NewbornLoading,
+    /// Where the Laguerre generators go.
+    pub generators: GeneratorLayout,
+    /// How the Laguerre cells are weighted.
+    pub weights: CellWeights,
     /// Probe mode: record E_cum and P, never break.
     pub probe: bool,
     /// Share of the parent's E_cum a fragment starts with, in [0, 1] (0: fresh, the default).
@@ -41,6 +50,10 @@ impl Default for BreakageSettings {
             energy_partition: EnergyPartition::Compliance,
             min_fragment_fraction: 0.05,
             fines: FinesPolicy::Absorb,
+            t10_energy: T10Energy::Crossing,
+            newborn_loading: NewbornLoading::Adopt,
+            generators: GeneratorLayout::Shells,
+            weights: CellWeights::Targets,
             probe: false,
             inherit_damage: 0.0,
             check_invariants: false,
@@ -78,7 +91,8 @@ pub struct BreakageEvent {
     pub t10: f64,
     /// The contact point that delivered the most loading work (m).
     pub contact_point: Vec3,
-    /// The fragments' ids and sizes (m).
+    /// The fragments' ids (the parent's own id when nothing split off: every child was below
+    /// the minimum fragment size and absorbed, and the body, left as it was, cannot break again).
     pub fragment_ids: Vec<BodyId>,
     /// Sizes (m) of the fragments, in the order of `fragment_ids`.
     pub fragment_sizes: Vec<f64>,
@@ -95,6 +109,12 @@ pub struct BodyDamage {
     pub generation: u32,
     /// Size of the original (generation-0) body this one came from (m).
     pub original_size: f64,
+    /// Breakage decided (P(E_cum) > U) and waiting for the stressing event's peak
+    /// ([`T10Energy::EventPeak`]).
+    pub decided: bool,
+    /// A newborn fragment to be charged with the loading work of its birth overlaps at its
+    /// first update ([`NewbornLoading::Charge`]).
+    pub to_charge: bool,
 }
 
 /// The breakage model of a simulation.
@@ -112,6 +132,7 @@ impl BreakageModel {
     pub fn new(settings: BreakageSettings, world: &mut World) -> Result<Self, EngineError> {
         settings.validate()?;
         world.set_energy_partition(settings.energy_partition);
+        world.set_charge_newborns(settings.newborn_loading == NewbornLoading::Charge);
         Ok(BreakageModel { settings, bodies: HashMap::new(), events: Vec::new(), tracked: None, history: Vec::new() })
     }
 
@@ -162,12 +183,26 @@ impl BreakageModel {
                 damage: Damage::for_body(seed, ids[i]),
                 generation: 0,
                 original_size: sizes[i],
+                decided: false,
+                to_charge: false,
             });
             let before = state.damage.e_cum;
-            state.damage.update(energies[i] / masses[i], minimum_energy(sizes[i], params));
+            let (e_c, e_min) = (energies[i] / masses[i], minimum_energy(sizes[i], params));
+            let rising = e_c > state.damage.last;
+            if std::mem::take(&mut state.to_charge) {
+                state.damage.charge(e_c);
+            } else {
+                state.damage.update(e_c, e_min);
+            }
             let may_break = sizes[i] > self.settings.min_fragment_fraction * state.original_size;
-            if !self.settings.probe && may_break && state.damage.breaks(sizes[i], params) {
-                failing.push(ids[i]);
+            if !self.settings.probe && may_break {
+                match self.settings.t10_energy {
+                    T10Energy::Crossing if state.damage.breaks(sizes[i], params) => failing.push(ids[i]),
+                    // Decided: break once the event stops rising (its peak is in E_cum).
+                    T10Energy::EventPeak if state.decided && (!rising || e_c < e_min) => failing.push(ids[i]),
+                    T10Energy::EventPeak if state.damage.breaks(sizes[i], params) => state.decided = true,
+                    _ => {}
+                }
             }
             if self.tracked.is_none() {
                 self.tracked = Some(ids[i]);
@@ -198,8 +233,33 @@ impl BreakageModel {
         let curve = ProgenyCurve::new(t10, size, &params).map_err(invalid)?;
         let min_size = self.settings.min_fragment_fraction * state.original_size;
         let mut r = rng::stream(self.settings.seed, "fragments", id);
-        let targets = target_sizes(&curve, shape.volume(), min_size, &mut r);
-        let split = fragment(&shape, v, w, contact_point, &targets, min_size, self.settings.fines, &mut r).map_err(invalid)?;
+        let mut targets = target_sizes(&curve, shape.volume(), min_size, &mut r);
+        if self.settings.fines == FinesPolicy::Fragments {
+            targets = targets.with_cutoff_fragments(shape.volume(), min_size);
+        }
+        if targets.sizes.len() < 2 && (self.settings.fines != FinesPolicy::Book || targets.fines_fraction == 0.0) {
+            // Nothing to split off: every child the progeny curve asks for is below the minimum
+            // fragment size and absorbed, so the body would "break" into itself, at every later
+            // loading too (a larger t10 only makes the children finer). It stays as it is, with
+            // its contacts and their history, and cannot break any more. The event is kept (the
+            // breakage was decided: it counts for P), its one fragment the body itself.
+            self.bodies.get_mut(&id).expect("followed").decided = false;
+            world.set_breakable(id, false)?;
+            self.events.push(BreakageEvent {
+                time: world.time(),
+                parent_id: id,
+                parent_size: size,
+                e_cum: state.damage.e_cum,
+                t10,
+                contact_point,
+                fragment_ids: vec![id],
+                fragment_sizes: vec![size],
+                fines_volume: 0.0,
+            });
+            return Ok(());
+        }
+        let rules = CellRules { generators: self.settings.generators, weights: self.settings.weights };
+        let split = fragment(&shape, v, w, contact_point, &targets, min_size, self.settings.fines, rules, &mut r).map_err(invalid)?;
         let sizes: Vec<f64> = split.fragments.iter().map(|f| f.shape.size()).collect();
         let parts = split
             .fragments
@@ -216,17 +276,17 @@ impl BreakageModel {
             })
             .collect();
         let new_ids = world.replace_body(id, parts)?;
-        if let ([only], 0.0) = (new_ids.as_slice(), split.fines_volume) {
-            // Every child the progeny curve asked for was below the minimum fragment size and
-            // absorbed: the one fragment is the parent again. It would "break" into itself at
-            // every later loading (a larger t10 only makes the children finer), so it is not
-            // breakable any more; the event is kept (the breakage decision was made).
+        if let [only] = new_ids.as_slice() {
+            // One piece left (the tessellation merged every other cell, or booked fines shrank
+            // the body): the same argument as above, it cannot break any further.
             world.set_breakable(*only, false)?;
         }
+        let to_charge = self.settings.newborn_loading == NewbornLoading::Charge;
         for &k in &new_ids {
             let mut damage = Damage::for_body(self.settings.seed, k);
             damage.e_cum = self.settings.inherit_damage * state.damage.e_cum;
-            self.bodies.insert(k, BodyDamage { damage, generation: state.generation + 1, original_size: state.original_size });
+            let body = BodyDamage { damage, generation: state.generation + 1, original_size: state.original_size, decided: false, to_charge };
+            self.bodies.insert(k, body);
         }
         if self.tracked == Some(id) {
             let largest = new_ids.iter().zip(&sizes).max_by(|a, b| a.1.total_cmp(b.1)).map(|(&k, _)| k);

@@ -12,6 +12,24 @@ pub struct Targets {
     pub fines_fraction: f64,
 }
 
+impl Targets {
+    /// The fines made into fragments at the minimum size ([`FinesPolicy::Fragments`](super::FinesPolicy::Fragments)):
+    /// the volume F(d_min)·V passing `min_size` is cut into n = ⌊F(d_min) V / v(d_min)⌋ equal
+    /// fragments (each of size ≥ `min_size`, exactly [F(d_min) V / n]^(1/3)·(6/π)^(1/3)), appended
+    /// after the drawn sizes; the fines fraction left is zero, or the whole fines fraction when
+    /// it holds less than one fragment of the minimum size (it is then absorbed).
+    pub fn with_cutoff_fragments(mut self, parent_volume: f64, min_size: f64) -> Targets {
+        let fines = self.fines_fraction * parent_volume;
+        let n = (fines / (PI / 6.0 * min_size.powi(3))).floor();
+        if n >= 1.0 {
+            let size = (6.0 * fines / (PI * n)).cbrt();
+            self.sizes.extend(std::iter::repeat_n(size, n as usize));
+            self.fines_fraction = 0.0;
+        }
+        self
+    }
+}
+
 /// Number of log-size bins of the number distribution.
 const BINS: usize = 512;
 
@@ -66,6 +84,30 @@ pub fn target_sizes<R: Rng>(curve: &ProgenyCurve, parent_volume: f64, min_size: 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cutoff_fragments_hold_the_mass_passing_the_cutoff_at_the_cutoff_size() {
+        let p = crate::material::BreakageParams::ore();
+        let (d, min_size) = (0.5, 0.025);
+        let v = PI / 6.0 * d * d * d;
+        for t10 in [0.1, 0.3, 0.6] {
+            let curve = ProgenyCurve::new(t10, d, &p).unwrap();
+            let drawn = target_sizes(&curve, v, min_size, &mut rng::stream(7, "targets", 0));
+            let passing = curve.passing(min_size);
+            let t = drawn.clone().with_cutoff_fragments(v, min_size);
+            let added = &t.sizes[drawn.sizes.len()..];
+            let n = (passing * v / (PI / 6.0 * min_size.powi(3))).floor();
+            assert_eq!(added.len() as f64, n, "t10 {t10}");
+            let volume: f64 = added.iter().map(|s| PI / 6.0 * s.powi(3)).sum();
+            assert!((volume - passing * v).abs() < 1e-12 * v, "t10 {t10}: {volume} vs F(d_min) V = {}", passing * v);
+            assert!(added.iter().all(|&s| s >= min_size && s < min_size * (1.0 + 1.0 / n).cbrt() * (1.0 + 1e-12)));
+            assert_eq!(t.fines_fraction, 0.0);
+            assert_eq!(&t.sizes[..drawn.sizes.len()], &drawn.sizes[..], "the drawn sizes are kept");
+        }
+        // Less than one cutoff fragment of fines: nothing added, absorbed as before.
+        let few = Targets { sizes: vec![0.4], fines_fraction: 1e-6 }.with_cutoff_fragments(v, min_size);
+        assert_eq!((few.sizes.len(), few.fines_fraction), (1, 1e-6));
+    }
     use crate::material::BreakageParams;
     use crate::rng;
 

@@ -90,6 +90,9 @@ pub struct World {
     pub(super) margin_fraction: f64,
     pub(super) tangential_ratio: f64,
     pub(super) partition: EnergyPartition,
+    /// Whether newborn bodies are charged with the loading work of the overlaps they are born
+    /// into (see [`World::set_charge_newborns`]).
+    pub(super) charge_newborns: bool,
     pub(super) damping: f64,
     /// Damping ratio ζ of the temporary contact damping, see [`World::set_contact_damping`].
     pub(super) contact_damping: f64,
@@ -149,6 +152,7 @@ impl World {
             margin_fraction: 0.1,
             tangential_ratio: DEFAULT_TANGENTIAL_RATIO,
             partition: EnergyPartition::default(),
+            charge_newborns: false,
             damping: 0.0,
             contact_damping: 0.0,
             sleep: SleepSettings::default(),
@@ -569,6 +573,14 @@ impl World {
     /// How loading work is shared between the two bodies of a contact.
     pub fn set_energy_partition(&mut self, p: EnergyPartition) {
         self.partition = p;
+    }
+
+    /// Whether a newborn body's contacts that it is born overlapping start with the loading work
+    /// ½ K_nl δ² of that overlap (the work along the loading line to δ), instead of none; the
+    /// overlap is adopted either way (no hysteresis booked, its spring energy under
+    /// `restructured`). Off by default (`breakage::NewbornLoading`).
+    pub fn set_charge_newborns(&mut self, charge: bool) {
+        self.charge_newborns = charge;
     }
 
     /// Temporary mass-proportional damping c (1/s) for deposition only: each step multiplies

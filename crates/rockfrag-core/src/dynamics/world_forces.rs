@@ -24,6 +24,8 @@ struct LawContext<'a> {
     walls: &'a [super::wall::Wall],
     tangential_ratio: f64,
     partition: EnergyPartition,
+    /// Newborns start with the loading work of their birth overlaps.
+    charge_newborns: bool,
     /// Time over which velocities turn into tangential displacement (0: re-evaluation).
     dt: f64,
     /// Damping ratio of the temporary contact damping (0: off).
@@ -96,6 +98,10 @@ fn apply_laws(cx: &LawContext, p: &mut PairState) {
     if adopt {
         p.normal_history.max_overlap = g.overlap;
         p.last_overlap = g.overlap;
+        if cx.charge_newborns {
+            // The work ∫ K_nl δ dδ of loading the spring to the birth overlap.
+            p.loading_work = 0.5 * law.normal.loading * g.overlap * g.overlap;
+        }
     }
     let normal = walton_braun(&law.normal, g.overlap, &mut p.normal_history);
     if g.overlap > p.last_overlap {
@@ -173,7 +179,7 @@ impl World {
             }
         });
         let t1 = Instant::now();
-        let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, dt, contact_damping: self.contact_damping };
+        let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, charge_newborns: self.charge_newborns, dt, contact_damping: self.contact_damping };
         each_mut2(&mut self.pairs.states, &mut self.gates, |_, p, gate| {
             if gate.evaluated {
                 apply_laws(&cx, p);
