@@ -49,6 +49,8 @@ CORPUS = [
      ["breakage.generators", '"grid"', '"shells"', '"uniform"']),
     ("unknown cell weights", '[breakage]\nweights = "random"', "run",
      ["breakage.weights", '"random"', '"targets"', '"equal"']),
+    ("strength scale zero", "[breakage]\nstrength_scale = 0.0", "run",
+     ["breakage.strength_scale", "0.0", "(0, 1]"]),
     ("min fragment fraction one", "[breakage]\nmin_fragment_fraction = 1.0", "run",
      ["breakage.min_fragment_fraction", "1.0", "(0, 1)"]),
     ("unknown fines policy", '[breakage]\nfines = "drop"', "run", ["breakage.fines", '"drop"', '"absorb"']),

@@ -284,7 +284,8 @@ def _enable_breakage(sim: Simulation, scenario: Scenario, block_id: int | None) 
                         check_invariants=scenario["breakage.check_invariants"],
                         t10_energy=scenario["breakage.t10_energy"],
                         newborn_loading=scenario["breakage.newborn_loading"],
-                        generators=scenario["breakage.generators"], weights=scenario["breakage.weights"])
+                        generators=scenario["breakage.generators"], weights=scenario["breakage.weights"],
+                        strength_scale=scenario["breakage.strength_scale"])
     if block_id is not None:
         sim.track_breakage(block_id)
 

@@ -239,7 +239,7 @@ class Simulation:
                         probe: bool = False, inherit_damage: float = 0.0,
                         check_invariants: bool = False, t10_energy: str = "crossing",
                         newborn_loading: str = "adopt", generators: str = "shells",
-                        weights: str = "targets") -> None:
+                        weights: str = "targets", strength_scale: float = 1.0) -> None:
         """Switch the breakage model on (spec §4) for bodies added with ``breakable=True``.
 
         ``seed`` seeds the strength and fragment streams; ``energy_partition`` is
@@ -249,14 +249,17 @@ class Simulation:
         the event, ``"fragments"``: cut into fragments at the minimum size); ``t10_energy``
         (``"crossing"`` or ``"event_peak"``), ``newborn_loading`` (``"adopt"`` or ``"charge"``),
         ``generators`` (``"shells"`` or ``"uniform"``) and ``weights`` (``"targets"`` or
-        ``"equal"``) are the modelling choices of docs/fragmentation.md; ``probe`` records E_cum and P but never breaks; fragments start with
+        ``"equal"``) are the modelling choices of docs/fragmentation.md; ``strength_scale`` s < 1
+        samples the original bodies' breakage conditionally (strengths U·s: see
+        ``rockfrag_core::breakage::BreakageSettings::strength_scale``); ``probe`` records E_cum and P but never breaks; fragments start with
         ``inherit_damage`` × the parent's E_cum. With ``check_invariants`` every breakage is
         checked to conserve mass, volume, linear and angular momentum to 1e-12 relative
         (``rockfrag_core::breakage::invariants``); a miss makes the step raise ValueError naming
         the quantity. A bad value raises ValueError naming it."""
         self._sim.enable_breakage(int(seed), energy_partition, float(min_fragment_fraction), fines,
                                   bool(probe), float(inherit_damage), bool(check_invariants),
-                                  t10_energy, newborn_loading, generators, weights)
+                                  t10_energy, newborn_loading, generators, weights,
+                                  float(strength_scale))
 
     def breakage_events(self) -> list[dict]:
         """One dict per breakage: time, parent_id, parent_size, e_cum, t10, contact_point,

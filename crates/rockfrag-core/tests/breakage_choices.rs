@@ -259,3 +259,27 @@ fn cutoff_fragments_are_made_at_the_minimum_size() {
         assert!(made > absorbed + 0.5 * passing, "{made} vs {absorbed}, F(d_min) {passing}");
     }
 }
+
+#[test]
+fn strength_scale_samples_the_breakage_of_the_original_bodies_conditionally() {
+    // U·s for the original body (so P_j ≤ s breaks with probability P_j / s), fresh unscaled U
+    // for its fragments; s outside (0, 1] is refused, naming the setting.
+    use rockfrag_core::breakage::Damage;
+    for seed in 0..12 {
+        let mut sim = Simulation::new(floor_drop(seed, 14.0));
+        let id = sim.world.body_ids()[0];
+        sim.enable_breakage(BreakageSettings { strength_scale: 0.25, ..settings(seed) }).unwrap();
+        let Some(_) = first_break(&mut sim, 2e-3) else { continue };
+        let model = sim.breakage.as_ref().unwrap();
+        assert_eq!(model.body(id).unwrap().damage.strength, 0.25 * Damage::for_body(seed, id).strength);
+        for &k in &model.events()[0].fragment_ids {
+            assert_eq!(model.body(k).unwrap().damage.strength, Damage::for_body(seed, k).strength);
+        }
+        for bad in [0.0, 1.5] {
+            let err = Simulation::new(floor_drop(seed, 14.0)).enable_breakage(BreakageSettings { strength_scale: bad, ..settings(seed) }).unwrap_err();
+            assert!(err.to_string().contains("breakage.strength_scale"), "{err}");
+        }
+        return;
+    }
+    panic!("no rock broke");
+}

@@ -215,6 +215,7 @@ pub fn enable_breakage(
     choices: Choices,
     probe: bool,
     inherit_damage: f64,
+    strength_scale: f64,
     check_invariants: bool,
 ) -> PyResult<()> {
     let settings = BreakageSettings {
@@ -228,6 +229,7 @@ pub fn enable_breakage(
         weights: choice("weights", choices.weights, &[("targets", CellWeights::Targets), ("equal", CellWeights::Equal)])?,
         probe,
         inherit_damage,
+        strength_scale,
         check_invariants,
     };
     sim.enable_breakage(settings).map_err(|e| PyValueError::new_err(e.to_string()))

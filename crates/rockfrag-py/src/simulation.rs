@@ -311,11 +311,11 @@ impl PySimulation {
     }
 
     /// Switch the breakage model on (spec §4); see `rockfrag.Simulation.enable_breakage`.
-    #[pyo3(signature = (seed = 0, energy_partition = "compliance", min_fragment_fraction = 0.05, fines = "absorb", probe = false, inherit_damage = 0.0, check_invariants = false, t10_energy = "crossing", newborn_loading = "adopt", generators = "shells", weights = "targets"))]
+    #[pyo3(signature = (seed = 0, energy_partition = "compliance", min_fragment_fraction = 0.05, fines = "absorb", probe = false, inherit_damage = 0.0, check_invariants = false, t10_energy = "crossing", newborn_loading = "adopt", generators = "shells", weights = "targets", strength_scale = 1.0))]
     #[allow(clippy::too_many_arguments)]
-    fn enable_breakage(&mut self, seed: u64, energy_partition: &str, min_fragment_fraction: f64, fines: &str, probe: bool, inherit_damage: f64, check_invariants: bool, t10_energy: &str, newborn_loading: &str, generators: &str, weights: &str) -> PyResult<()> {
+    fn enable_breakage(&mut self, seed: u64, energy_partition: &str, min_fragment_fraction: f64, fines: &str, probe: bool, inherit_damage: f64, check_invariants: bool, t10_energy: &str, newborn_loading: &str, generators: &str, weights: &str, strength_scale: f64) -> PyResult<()> {
         let choices = crate::breakage::Choices { fines, t10_energy, newborn_loading, generators, weights };
-        crate::breakage::enable_breakage(&mut self.sim, seed, energy_partition, min_fragment_fraction, choices, probe, inherit_damage, check_invariants)
+        crate::breakage::enable_breakage(&mut self.sim, seed, energy_partition, min_fragment_fraction, choices, probe, inherit_damage, strength_scale, check_invariants)
     }
 
     /// One dict per breakage so far.

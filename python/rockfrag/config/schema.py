@@ -220,6 +220,11 @@ KEYS: tuple[Key, ...] = (
         "as E_cum (\"charge\")", choices=("adopt", "charge")),
     Key("breakage", "inherit_damage", float, 0.0, "-", "share of the parent's E_cum a fragment starts "
         "with (0: fresh)", Range(0.0, 1.0)),
+    Key("breakage", "strength_scale", float, 1.0, "-", "conditional sampling of the blocks' breakage: "
+        "strengths U·s instead of U, so a block whose largest P over the run is P_j <= s breaks with "
+        "probability P_j/s and the broken blocks sample the broken population s/mean(P) times "
+        "faster (1: off; P is then not the fraction broken; docs/fragmentation.md)",
+        Range(0.0, 1.0, low_open=True)),
     Key("breakage", "generators", str, "shells", "-", "Laguerre generators of the fragments: in volume "
         "shells around the contact point, smallest fragments nearest (\"shells\"), or uniform in the "
         "parent (\"uniform\")", choices=("shells", "uniform")),

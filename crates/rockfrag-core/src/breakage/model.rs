@@ -37,6 +37,15 @@ pub struct BreakageSettings {
     pub probe: bool,
     /// Share of the parent's E_cum a fragment starts with, in [0, 1] (0: fresh, the default).
     pub inherit_damage: f64,
+    /// Conditional sampling of the original bodies' breakage, in (0, 1] (1: off, the default):
+    /// their strengths are U·s, U ~ Uniform(0, 1). A body whose largest P(E_cum) over the run
+    /// is P_j ≤ s then breaks with probability P_j/s, at the instant P(E_cum) crosses a strength
+    /// uniform in (0, P_j) given that it breaks: the broken bodies are a rejection sample of the
+    /// population of broken bodies (each trajectory weighted by its P_j, as without scaling),
+    /// s/mean(P_j) times as many per run. Exact only while every P_j ≤ s; P itself is then
+    /// not the fraction broken (use s = 1, or the probe estimator mean P_j). Fragments keep
+    /// unscaled strengths.
+    pub strength_scale: f64,
     /// Check at every breakage that mass, volume, linear and angular momentum are conserved
     /// (see [`invariants`](super::invariants)); a miss stops the step with
     /// [`EngineError::BreakageInvariant`]. Off by default (costs one pass over the fragments).
@@ -56,6 +65,7 @@ impl Default for BreakageSettings {
             weights: CellWeights::Targets,
             probe: false,
             inherit_damage: 0.0,
+            strength_scale: 1.0,
             check_invariants: false,
         }
     }
@@ -71,6 +81,10 @@ impl BreakageSettings {
         let s = self.inherit_damage;
         if !(0.0..=1.0).contains(&s) {
             return Err(EngineError::InvalidInput { name: "breakage.inherit_damage", value: s.to_string(), allowed: "in [0, 1]" });
+        }
+        let s = self.strength_scale;
+        if !(s > 0.0 && s <= 1.0) {
+            return Err(EngineError::InvalidInput { name: "breakage.strength_scale", value: s.to_string(), allowed: "in (0, 1]" });
         }
         Ok(())
     }
@@ -179,8 +193,9 @@ impl BreakageModel {
             }
             let Some(params) = world.materials()[materials[i]].breakage.as_ref() else { continue };
             let seed = self.settings.seed;
+            let scale = self.settings.strength_scale;
             let state = self.bodies.entry(ids[i]).or_insert_with(|| BodyDamage {
-                damage: Damage::for_body(seed, ids[i]),
+                damage: Damage { strength: scale * Damage::for_body(seed, ids[i]).strength, ..Damage::for_body(seed, ids[i]) },
                 generation: 0,
                 original_size: sizes[i],
                 decided: false,
