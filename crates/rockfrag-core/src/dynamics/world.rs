@@ -522,6 +522,20 @@ impl World {
         Ok(())
     }
 
+    /// [`World::set_fixed`] for every body of `ids`, with one structural update for all (the
+    /// time-step bound is a pass over the bodies: once per call, not once per body).
+    pub fn set_fixed_many(&mut self, ids: &[BodyId], fixed: bool) -> Result<(), EngineError> {
+        for &id in ids {
+            let i = self.index(id)?;
+            self.bodies.fixed[i] = fixed;
+            if fixed {
+                self.stop(i);
+            }
+        }
+        self.structure_changed();
+        Ok(())
+    }
+
     /// Put body `id` to sleep (it stops) or wake it.
     pub fn set_asleep(&mut self, id: BodyId, asleep: bool) -> Result<(), EngineError> {
         let i = self.index(id)?;

@@ -15,8 +15,8 @@ const MAX_HOLD_ATTEMPTS: usize = 3;
 /// within `hold_displacement`·d of its place for `hold_time`. The rebuild rings elastically
 /// (the tangential springs restart from zero) at speeds ~ g·√(m/K) but goes nowhere; a rock
 /// with an unbalanced acceleration a moves a·t²/2 and fails. A bed that fails is relaxed in that
-/// world (damped, sleeping on again, until at rest) and tried again, at most `MAX_HOLD_ATTEMPTS`
-/// times. Returns whether a hold passed; the bed kept is the state at the start of the hold that
+/// world (damped, sleeping on again, until at rest; the rocks of `relax_fixed`, indices in
+/// `rocks`, held fixed in it) and tried again, at most `MAX_HOLD_ATTEMPTS` times. Returns whether a hold passed; the bed kept is the state at the start of the hold that
 /// passed, or the last relaxed state.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn hold(
@@ -28,6 +28,7 @@ pub(super) fn hold(
     stages: &mut Vec<StageReport>,
     steps: &mut u64,
     progress: Progress,
+    relax_fixed: &[usize],
 ) -> Result<bool, String> {
     let stiffness = spec.material.stiffness_scale;
     let (duration, creep) = (settings.hold_time, settings.hold_displacement * spec.particle_size);
@@ -40,6 +41,10 @@ pub(super) fn hold(
         stages.push(report);
         if held {
             return Ok(true);
+        }
+        if !relax_fixed.is_empty() {
+            let fixed: Vec<u64> = relax_fixed.iter().map(|&i| stage.world.body_ids()[i]).collect();
+            stage.world.set_fixed_many(&fixed, true).map_err(|e| e.to_string())?;
         }
         stages.push(stage.relax(spec, settings, progress)?);
         *rocks = read_rocks(&world)?;

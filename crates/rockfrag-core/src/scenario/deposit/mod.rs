@@ -103,7 +103,7 @@ pub fn deposit_bed(spec: &BedSpec, settings: &DepositSettings, progress: Progres
     stages.push(stage.stiffen(spec, settings, soft, progress)?);
     stages.push(stage.relax(spec, settings, progress)?);
     let mut rocks = read_rocks(&world)?;
-    let held = hold(spec, settings, start.wall_height, &radii, &mut rocks, &mut stages, &mut steps, progress)?;
+    let held = hold(spec, settings, start.wall_height, &radii, &mut rocks, &mut stages, &mut steps, progress, &[])?;
     let bed = Bed { length: spec.length, width: spec.width, particle_size: spec.particle_size, rocks };
     Ok(Deposit { bed, stages, held })
 }

@@ -75,8 +75,27 @@ pub fn tiled_spec(cell: &BedSpec, tiles: [usize; 2]) -> BedSpec {
     BedSpec { count: cell.count * nx * ny, length: cell.length * nx as f64, width: cell.width * ny as f64, ..cell.clone() }
 }
 
+/// Rocks whose centroid lies farther than this many particle sizes from every seam are held
+/// fixed in the relax: there they rest as they did in the cell, and the seams settle against
+/// them. A rock touching its image across a seam has its centroid within its bounding radius
+/// (≈ 0.6 d) of the seam. Asleep instead of fixed (`World::start_asleep`), they do not stay so:
+/// loaded without tangential springs, every awake rock is out of balance by a fair part of its
+/// weight, and with the deposition's waking (≈ 1 % of the weight) the seams' settling woke the
+/// whole bed within 100 steps (measured: 30 of 41 275 rocks asleep after 100 steps).
+const SEAM_ZONE: f64 = 1.0;
+
+/// Horizontal distance from `x` to the nearest seam (a wall between two tiles) of the tiled bed;
+/// infinite for a single tile.
+fn seam_distance(x: Vec3, cell: &Bed, tiles: [usize; 2]) -> f64 {
+    let along = |x: f64, n: usize, l: f64| (1..n).map(|k| (x - (k as f64 - 0.5 * n as f64) * l).abs()).fold(f64::INFINITY, f64::min);
+    along(x.x, tiles[0], cell.length).min(along(x.y, tiles[1], cell.width))
+}
+
 /// Tile the deposited bed `cell` of `cell_spec` (see the module documentation) and settle it:
-/// a relax (the deposition's damping and sleeping, until at rest), then the hold of a deposition.
+/// a relax of the seams (the deposition's damping and sleeping, until at rest; the rocks away
+/// from the seams held fixed, [`SEAM_ZONE`]), then the holds of a deposition (every rock free;
+/// the relax after a failed hold again of the seams alone: a relax of the whole bed would cost
+/// what depositing it whole costs).
 /// The stage reports are those two stages' (and of the holds retried). Same inputs ->
 /// bit-identical bed on any number of threads.
 pub fn tile_bed(cell_spec: &BedSpec, cell: &Bed, tiles: [usize; 2], settings: &DepositSettings, progress: Progress) -> Result<Deposit, String> {
@@ -93,10 +112,13 @@ pub fn tile_bed(cell_spec: &BedSpec, cell: &Bed, tiles: [usize; 2], settings: &D
     let wall_height = 2.0 * cell.height().max(spec.particle_size);
     let (mut stages, mut steps) = (Vec::new(), 0u64);
     let mut world = build_world(&spec, 1.0, true, wall_height, &rocks, settings)?;
+    let inland: Vec<usize> = (0..rocks.len()).filter(|&k| seam_distance(rocks[k].position, cell, tiles) > SEAM_ZONE * spec.particle_size).collect();
+    let ids: Vec<u64> = inland.iter().map(|&k| world.body_ids()[k]).collect();
+    world.set_fixed_many(&ids, true).map_err(|e| e.to_string())?;
     let mut stage = StageRun { world: &mut world, radii: &radii, g: spec.gravity, stiffness: spec.material.stiffness_scale, steps: &mut steps };
     stages.push(stage.relax(&spec, settings, progress)?);
     rocks = read_rocks(&world)?;
-    let held = hold(&spec, settings, wall_height, &radii, &mut rocks, &mut stages, &mut steps, progress)?;
+    let held = hold(&spec, settings, wall_height, &radii, &mut rocks, &mut stages, &mut steps, progress, &inland)?;
     let bed = Bed { length: spec.length, width: spec.width, particle_size: spec.particle_size, rocks };
     Ok(Deposit { bed, stages, held })
 }
@@ -161,6 +183,15 @@ mod tests {
         // meet at y = 0, mirror images of each other.
         assert_eq!(tile_along(1, 3, 1.0), (false, 0.0));
         assert_eq!((tile_along(0, 2, 0.8), tile_along(1, 2, 0.8)), ((true, -0.4), (false, 0.4)));
+    }
+
+    #[test]
+    fn the_seams_lie_between_the_tiles() {
+        let cell = cell();
+        // 3 tiles of 1 m along x: seams at x = ±0.5; 2 of 0.8 m along y: a seam at y = 0.
+        assert!((seam_distance(Vec3::new(0.1, 0.3, 1.0), &cell, [3, 2]) - 0.3).abs() < 1e-15);
+        assert!((seam_distance(Vec3::new(-0.45, 0.7, 0.0), &cell, [3, 2]) - 0.05).abs() < 1e-15);
+        assert_eq!(seam_distance(Vec3::new(0.1, 0.3, 1.0), &cell, [1, 1]), f64::INFINITY);
     }
 
     #[test]
