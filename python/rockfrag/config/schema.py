@@ -176,9 +176,9 @@ KEYS: tuple[Key, ...] = (
         "bed.tile)", POSITIVE,
         nullable=True, recorded_when_given=True),
     Key("bed", "start_asleep", bool, False, "-", "the bed rocks start asleep with the forces of their "
-        "contacts: not integrated until an awake body faster than 1 cm/s touches one or its forces get "
-        "out of balance by half its weight, so that an impact costs what its disturbed zone costs "
-        "(false: they start awake and ring on their fresh contacts until still for 20 ms)",
+        "contacts: not integrated until an awake body faster than 1 cm/s touches one or its forces change "
+        "by half its weight (false: they start awake and ring on their fresh contacts "
+        "until still for 20 ms)",
         recorded_when_given=True),
     *_shape_keys("bed", "bed rocks"),
     Key("bed", "seed", int, None, "-", "bed seed (default: derived from the run seed; in a sweep from "
