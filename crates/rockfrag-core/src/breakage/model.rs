@@ -260,17 +260,8 @@ impl BreakageModel {
             // breakage was decided: it counts for P), its one fragment the body itself.
             self.bodies.get_mut(&id).expect("followed").decided = false;
             world.set_breakable(id, false)?;
-            self.events.push(BreakageEvent {
-                time: world.time(),
-                parent_id: id,
-                parent_size: size,
-                e_cum: state.damage.e_cum,
-                t10,
-                contact_point,
-                fragment_ids: vec![id],
-                fragment_sizes: vec![size],
-                fines_volume: 0.0,
-            });
+            let event = BreakageEvent { time: world.time(), parent_id: id, parent_size: size, e_cum: state.damage.e_cum, t10, contact_point, fragment_ids: vec![id], fragment_sizes: vec![size], fines_volume: 0.0 };
+            self.events.push(event);
             return Ok(());
         }
         let rules = CellRules { generators: self.settings.generators, weights: self.settings.weights };
@@ -311,17 +302,8 @@ impl BreakageModel {
             }
         }
         let check = before.map(|b| b.check(world, &new_ids, split.fines_volume, world.materials()[material].density));
-        self.events.push(BreakageEvent {
-            time: world.time(),
-            parent_id: id,
-            parent_size: size,
-            e_cum: state.damage.e_cum,
-            t10,
-            contact_point,
-            fragment_ids: new_ids,
-            fragment_sizes: sizes,
-            fines_volume: split.fines_volume,
-        });
+        let fines_volume = split.fines_volume;
+        self.events.push(BreakageEvent { time: world.time(), parent_id: id, parent_size: size, e_cum: state.damage.e_cum, t10, contact_point, fragment_ids: new_ids, fragment_sizes: sizes, fines_volume });
         // Checked once the breakage is on the record, so a stopped run's state and event log
         // agree (the parent gone, its fragments listed).
         check.unwrap_or(Ok(()))
