@@ -76,7 +76,7 @@ mod world;
 
 pub use reports::{Deposit, DepositProgress, Progress, StageReport};
 pub use settings::{BedSpec, DepositSettings};
-pub use tile::{is_mirror_image, mirror_tiles, tile_bed, tiled_spec, MAX_TILES};
+pub use tile::{mirror_tiles, tile_bed, tiled_spec, MAX_TILES};
 
 use super::bed::Bed;
 use hold::hold;

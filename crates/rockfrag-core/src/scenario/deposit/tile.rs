@@ -17,7 +17,6 @@ use super::reports::{Deposit, Progress};
 use super::settings::{validate_spec, BedSpec, DepositSettings};
 use super::stage::StageRun;
 use super::world::{build_world, read_rocks};
-use crate::geometry::ConvexPolyhedron;
 use crate::math::{Rot3, Vec3};
 use crate::scenario::bed::{Bed, BedRock};
 
@@ -123,19 +122,19 @@ pub fn tile_bed(cell_spec: &BedSpec, cell: &Bed, tiles: [usize; 2], settings: &D
     Ok(Deposit { bed, stages, held })
 }
 
-/// Whether `shape` (body frame) is the mirror image of `cell` across the body planes given,
-/// vertex by vertex to `tol` (m): for tests and callers that check a tiled bed.
-pub fn is_mirror_image(shape: &ConvexPolyhedron, cell: &ConvexPolyhedron, mirror_x: bool, mirror_y: bool, tol: f64) -> bool {
-    let flip = Vec3::new(if mirror_x { -1.0 } else { 1.0 }, if mirror_y { -1.0 } else { 1.0 }, 1.0);
-    shape.vertices().len() == cell.vertices().len() && shape.vertices().iter().zip(cell.vertices()).all(|(a, b)| a.distance(*b * flip) <= tol)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{random_rock, RockParams};
+    use crate::geometry::{random_rock, ConvexPolyhedron, RockParams};
     use crate::rng::stream;
     use rand::RngExt;
+
+    /// Whether `shape` (body frame) is the mirror image of `cell` across the body planes given,
+    /// vertex by vertex to `tol` (m).
+    fn is_mirror_image(shape: &ConvexPolyhedron, cell: &ConvexPolyhedron, mirror_x: bool, mirror_y: bool, tol: f64) -> bool {
+        let flip = Vec3::new(if mirror_x { -1.0 } else { 1.0 }, if mirror_y { -1.0 } else { 1.0 }, 1.0);
+        shape.vertices().len() == cell.vertices().len() && shape.vertices().iter().zip(cell.vertices()).all(|(a, b)| a.distance(*b * flip) <= tol)
+    }
 
     /// A few random rocks at random poses in a 1 m × 0.8 m cell.
     fn cell() -> Bed {
