@@ -47,6 +47,9 @@ from rockfrag.config.schema import BY_NAME
 #: Units a varied setting's values may be given in: the scenario key they multiply.
 UNITS = {"": None, "d": "bed.particle_size", "D": "block.size"}
 MODES = ("probe", "break")
+#: Keys that cannot change a run's result: where its beds are cached, how many threads step it
+#: (1 and 2 threads are bit-identical), whether breakage events are checked as they happen.
+RESULT_NEUTRAL_KEYS = ("bed.cache_dir", "solver.threads", "breakage.check_invariants")
 _CONVERGE_KEYS = {"tolerance", "modes", "vary"}
 _VARY_KEYS = {"key", "values", "unit", "reference"}
 
@@ -220,16 +223,13 @@ def share_runs(spec: SweepSpec, out: Path, others: list[Path]) -> int:
     from rockfrag.runner import resolved_inputs
 
     def identity(inputs: dict) -> str:
-        """The run's resolved inputs (result.json ``inputs``) without the bed cache's folder and
-        without the keys at their defaults: a key added to the schema after a run was made
-        comes with the default that keeps the former behaviour, so the run is still the same."""
+        """The run's resolved inputs (result.json ``inputs``) without the keys that cannot change
+        its result (:data:`RESULT_NEUTRAL_KEYS`): a run made before such a key existed is still
+        the same run."""
         inputs = json.loads(json.dumps(inputs, default=str))
-        inputs.get("bed", {}).pop("cache_dir", None)
-        for section, table in inputs.items():
-            if isinstance(table, dict):
-                for name in [n for n, value in table.items()
-                             if (key := BY_NAME.get(f"{section}.{n}")) is not None and value == key.default]:
-                    del table[name]
+        for dotted in RESULT_NEUTRAL_KEYS:
+            section, name = dotted.split(".", 1)
+            inputs.get(section, {}).pop(name, None)
         return json.dumps(inputs, sort_keys=True)
 
     donors = {}
