@@ -14,17 +14,24 @@ use rockfrag_core::math::Vec3;
 const ROCKS: usize = 20;
 const RESTING: SleepSettings = SleepSettings { enabled: true, speed: 2e-2, duration: 0.02, wake_speed: 0.2, unbalanced_wake: UNBALANCED_WAKE };
 
-/// 20 rocks dropped into a 0.35 m box and settled for 2.5 s with deposition damping
-/// (c = 5 /s), then damping off; sleeping off.
-fn settled_pile() -> World {
+/// The box and its ROCKS rocks of 0.1 m in a 3 x 3 lattice of layers, not yet stepped; the
+/// rocks' material has restitution `restitution` (μ = 0.59).
+fn poured_pile(restitution: f64) -> World {
     let mut w = awake_world(Vec3::new(0.0, 0.0, -9.81));
-    let m = w.add_material(material(0.38, 0.59, 1e-4)).unwrap();
+    let m = w.add_material(material(restitution, 0.59, 1e-4)).unwrap();
     w.add_box(0.35, 0.35, 2.0, m);
     for k in 0..ROCKS {
         let (i, j, l) = (k % 3, (k / 3) % 3, k / 9);
         let position = Vec3::new(-0.11 + 0.11 * i as f64, -0.11 + 0.11 * j as f64, 0.07 + 0.12 * l as f64);
         w.add_body(BodyDesc { orientation: random_orientation(k as u64), ..body(random_rock(k as u64, 0.1), m, position, Vec3::ZERO) }).unwrap();
     }
+    w
+}
+
+/// 20 rocks dropped into a 0.35 m box and settled for 2.5 s with deposition damping
+/// (c = 5 /s), then damping off; sleeping off.
+fn settled_pile() -> World {
+    let mut w = poured_pile(0.38);
     w.set_numerical_damping(5.0);
     w.step((2.5 / w.dt()) as usize).unwrap();
     w.set_numerical_damping(0.0);
@@ -87,14 +94,7 @@ fn a_pile_loaded_asleep_sleeps_on_with_its_forces_until_an_impact_wakes_it() {
     // Settled elastically (ε = 1, damped by the deposition's contact damping), as a deposition
     // ends: its forces are those of the loading line, F = K δ, which a fresh world rebuilds from
     // the overlaps (with ε < 1 a settled contact sits on its unloading line, far below K δ).
-    let mut pile = awake_world(Vec3::new(0.0, 0.0, -9.81));
-    let elastic = pile.add_material(material(1.0, 0.59, 1e-4)).unwrap();
-    pile.add_box(0.35, 0.35, 2.0, elastic);
-    for k in 0..ROCKS {
-        let (i, j, l) = (k % 3, (k / 3) % 3, k / 9);
-        let position = Vec3::new(-0.11 + 0.11 * i as f64, -0.11 + 0.11 * j as f64, 0.07 + 0.12 * l as f64);
-        pile.add_body(BodyDesc { orientation: random_orientation(k as u64), ..body(random_rock(k as u64, 0.1), elastic, position, Vec3::ZERO) }).unwrap();
-    }
+    let mut pile = poured_pile(1.0);
     pile.set_numerical_damping(5.0);
     pile.set_contact_damping(0.3);
     pile.step((2.5 / pile.dt()) as usize).unwrap();

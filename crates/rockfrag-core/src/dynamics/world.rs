@@ -513,13 +513,7 @@ impl World {
 
     /// Fix or free body `id`; a fixed body stops.
     pub fn set_fixed(&mut self, id: BodyId, fixed: bool) -> Result<(), EngineError> {
-        let i = self.index(id)?;
-        self.bodies.fixed[i] = fixed;
-        if fixed {
-            self.stop(i);
-        }
-        self.structure_changed();
-        Ok(())
+        self.set_fixed_many(&[id], fixed)
     }
 
     /// [`World::set_fixed`] for every body of `ids`, with one structural update for all (the
