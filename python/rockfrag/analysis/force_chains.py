@@ -85,8 +85,7 @@ def force_chain_sequence_figure(snapshots: list[tuple[int, pd.DataFrame]], plane
 
     if not snapshots:
         raise ValueError("no snapshot to draw: the run recorded no contacts_<k>.parquet")
-    fmax = max(float(t["normal_force"].max()) for _, t in snapshots if len(t)) if any(len(t) for _, t in snapshots) else 1.0
-    fmax = fmax if fmax > 0 else 1.0
+    fmax = max((float(t["normal_force"].max()) for _, t in snapshots if len(t)), default=0.0) or 1.0
     fig = Figure(figsize=(3.6 * len(snapshots) + 1.0, 4.2), layout="constrained")
     axes = fig.subplots(1, len(snapshots), sharex=True, sharey=True, squeeze=False)[0]
     norm = Normalize(0.0, fmax)
