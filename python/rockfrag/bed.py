@@ -65,6 +65,12 @@ class Bed:
     stages : list of dict
         What each deposition stage did (f_s, dt, steps, simulated and wall time, rest measures,
         damping energy).
+    contacts : dict or None
+        The contact history of a bed made by :func:`rest_bed`: ``pairs`` (M, 2) int64, the rock
+        indices of each touching contact (a wall of the box as -1 - its index: floor, -x, +x, -y,
+        +y), and ``springs`` (M, 3), each contact's tangential spring force on its first rock, N.
+        ``Simulation.add_bed`` puts it back, so the bed restarts in balance where it stopped.
+        None: positions only (every contact then starts without a tangential spring).
     """
 
     vertices: list
@@ -74,6 +80,7 @@ class Bed:
     packing_fraction: float
     inputs: dict
     stages: list = field(default_factory=list)
+    contacts: dict | None = None
 
     @property
     def count(self) -> int:
@@ -109,7 +116,10 @@ class Bed:
         return {"vertex_counts": np.array([len(v) for v in self.vertices], dtype=np.int64),
                 "vertices": np.concatenate(self.vertices).astype(np.float64),
                 "positions": np.asarray(self.positions, dtype=np.float64),
-                "orientations": np.asarray(self.orientations, dtype=np.float64)}
+                "orientations": np.asarray(self.orientations, dtype=np.float64),
+                **({} if self.contacts is None else
+                   {"contact_pairs": np.asarray(self.contacts["pairs"], dtype=np.int64).reshape(-1, 2),
+                    "contact_springs": np.asarray(self.contacts["springs"], dtype=np.float64).reshape(-1, 3)})}
 
     def save(self, path: str | os.PathLike) -> Path:
         """Write the bed to ``path`` (.npz), through a temporary file renamed when complete.
@@ -133,7 +143,8 @@ class Bed:
         try:
             with np.load(path, allow_pickle=False) as f:
                 meta = json.loads(str(f["meta"]))
-                arrays = {k: f[k] for k in ("vertex_counts", "vertices", "positions", "orientations")}
+                arrays = {k: f[k] for k in ("vertex_counts", "vertices", "positions", "orientations",
+                                            *_CONTACT_ARRAYS) if k in f.files or k not in _CONTACT_ARRAYS}
         except FileNotFoundError:
             raise
         except _READ_ERRORS as err:
@@ -150,13 +161,26 @@ class Bed:
         shapes_ok = (arrays["positions"].shape == (n, 3) and arrays["orientations"].shape == (n, 4)
                      and flat.ndim == 2 and flat.shape[1] == 3 and int(counts.sum()) == len(flat)
                      and (counts >= 4).all())
+        contacts = None
+        if "contact_pairs" in arrays:
+            pairs, springs = arrays["contact_pairs"], arrays.get("contact_springs", np.zeros((0, 3)))
+            shapes_ok = (shapes_ok and pairs.ndim == 2 and pairs.shape[1] == 2 and springs.shape == (len(pairs), 3)
+                         and bool(((pairs[:, 0] >= 0) & (pairs[:, 0] < n)).all())
+                         and bool(((pairs[:, 1] >= -_BOX_WALLS) & (pairs[:, 1] < n)).all()))
+            contacts = {"pairs": pairs, "springs": springs}
         if not shapes_ok or not all(np.isfinite(a).all() for a in arrays.values()):
             raise BedFileError(f"{path}: the bed's arrays do not fit together ({n} rocks, "
                                f"{len(flat)} vertices, positions {arrays['positions'].shape}) or are not finite")
         vertices = np.split(flat, np.cumsum(counts)[:-1])
         return cls(vertices=vertices, positions=arrays["positions"], orientations=arrays["orientations"],
                    height=float(meta["height"]), packing_fraction=float(meta["packing_fraction"]),
-                   inputs=meta["inputs"], stages=meta["stages"])
+                   inputs=meta["inputs"], stages=meta["stages"], contacts=contacts)
+
+
+#: Walls of a bed's box (floor, -x, +x, -y, +y), which its contact history may name.
+_BOX_WALLS = 5
+#: The optional arrays of a bed file with its contact history (``Bed.contacts``).
+_CONTACT_ARRAYS = ("contact_pairs", "contact_springs")
 
 
 def _checksum(arrays: dict) -> str:
@@ -268,7 +292,8 @@ def _cached(inputs: dict, cache_dir, make: Callable[[], dict], stages: Callable[
     raw = make()
     bed = Bed(vertices=raw["vertices"], positions=raw["positions"], orientations=raw["orientations"],
               height=raw["height"], packing_fraction=raw["packing_fraction"], inputs=inputs,
-              stages=stages(raw["stages"]))
+              stages=stages(raw["stages"]),
+              contacts={"pairs": raw["contact_pairs"], "springs": raw["contact_springs"]} if "contact_pairs" in raw else None)
     if not raw["held"]:
         moved = max(s["displacement"] for s in raw["stages"] if s["stage"] == "hold") / float(inputs["particle_size"])
         warnings.warn(f"bed deposition: the settled bed did not hold still undamped (a rock moved {moved:.3g} d "
@@ -306,6 +331,33 @@ def _tiled_bed(count: int, particle_size: float, length: float, width: float, ma
     return _cached(inputs, cache_dir, make, stages)
 
 
+def rest_bed(bed: Bed, cache_dir: str | os.PathLike | None = None,
+             progress: Callable[[dict], None] | None = None) -> Bed:
+    """``bed`` with its contact history: rebuilt in a fresh world and relaxed by the deposition's
+    damping and sleeping until at rest (``rockfrag_core::scenario::rest_bed``), so that every
+    contact grows the tangential spring that holds its rocks in balance; the rocks move by the
+    µm their fresh contacts let them slip. A bed loaded without it (positions only) is out of
+    balance by the friction that held each rock, and an awake rock rings on its fresh contacts
+    at ~1 cm/s, which wakes a bed loaded asleep from end to end (docs/scenarios.md, "Beds of the
+    study's size"). A bed that has its history is returned as it is. With ``cache_dir`` the
+    result is kept there beside the bed (its inputs are the bed's with ``"rest": True``). Its
+    ``stages`` are the bed's and then the rest (``"part": "rest"``).
+    """
+    if bed.contacts is not None:
+        return bed
+    inputs = {**bed.inputs, "rest": True}
+
+    def make() -> dict:
+        return _core.rest_bed(bed.inputs, bed.material, bed.wall_material,
+                              [np.ascontiguousarray(v, dtype=np.float64) for v in bed.vertices],
+                              np.ascontiguousarray(bed.positions, dtype=np.float64),
+                              np.ascontiguousarray(bed.orientations, dtype=np.float64), progress)
+
+    def stages(rest: list) -> list:
+        return list(bed.stages) + [{**s, "part": "rest"} for s in rest]
+    return _cached(inputs, cache_dir, make, stages)
+
+
 def _tile_counts(tile) -> tuple[int, int]:
     """``tile`` as (nx, ny), each a whole number >= 1; ValueError naming ``bed.tile`` otherwise."""
     ok = (isinstance(tile, (list, tuple)) and len(tile) == 2
@@ -315,4 +367,4 @@ def _tile_counts(tile) -> tuple[int, int]:
     return int(tile[0]), int(tile[1])
 
 
-__all__ = ["Bed", "BedFileError", "deposit_bed", "bed_cache_key", "BED_FORMAT_VERSION", "DEPOSIT_DEFAULTS"]
+__all__ = ["Bed", "BedFileError", "deposit_bed", "rest_bed", "bed_cache_key", "BED_FORMAT_VERSION", "DEPOSIT_DEFAULTS"]

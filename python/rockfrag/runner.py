@@ -38,7 +38,7 @@ import pandas as pd
 
 from rockfrag import breakage as _breakage
 from rockfrag._core import __version__
-from rockfrag.bed import Bed, deposit_bed
+from rockfrag.bed import Bed, deposit_bed, rest_bed
 from rockfrag.blocks import Lineage, block_pose, block_shape, block_velocity, ground_normal, highest_under
 from rockfrag.config import Scenario, derive_seed
 from rockfrag.config.scenario import nest
@@ -129,15 +129,20 @@ def default_cache_dir() -> Path:
 
 def deposit(scenario: Scenario, cache_dir: str | os.PathLike | None = None, progress=None) -> Bed | None:
     """The scenario's settled bed, deposited or loaded from ``cache_dir`` (default: bed.cache_dir
-    or :func:`default_cache_dir`); None on a plane ground."""
+    or :func:`default_cache_dir`), with its contact history (:func:`rockfrag.bed.rest_bed`) if
+    bed.contact_history (default: bed.start_asleep); None on a plane ground."""
     if scenario["ground.type"] == "plane":
         return None
     cache = cache_dir or scenario["bed.cache_dir"] or default_cache_dir()
-    return deposit_bed(scenario["bed.count"], scenario["bed.particle_size"], scenario["bed.length"],
-                       scenario["bed.width"], rock_material(scenario), bed_seed(scenario),
-                       wall_material=wall_material(scenario), gravity=scenario["drop.gravity"],
-                       rock_params=rock_params(scenario, "bed"), cache_dir=cache, progress=progress,
-                       tile=scenario["bed.tile"])
+    bed = deposit_bed(scenario["bed.count"], scenario["bed.particle_size"], scenario["bed.length"],
+                      scenario["bed.width"], rock_material(scenario), bed_seed(scenario),
+                      wall_material=wall_material(scenario), gravity=scenario["drop.gravity"],
+                      rock_params=rock_params(scenario, "bed"), cache_dir=cache, progress=progress,
+                      tile=scenario["bed.tile"])
+    history = scenario["bed.contact_history"]
+    if history if history is not None else scenario["bed.start_asleep"]:
+        return rest_bed(bed, cache, progress)
+    return bed
 
 
 def resolved_inputs(scenario: Scenario) -> dict:

@@ -78,18 +78,27 @@ class Simulation:
         """Add the rocks of a settled bed at rest (and, with ``walls``, its box); return their ids.
 
         ``material`` defaults to the bed's own; the box gets the bed's wall material and is
-        ``wall_height`` high (default twice the bed height). With ``asleep`` the rocks start
-        asleep with the forces of their contacts (``rockfrag_core`` ``World::start_asleep``): they
-        cost nothing until an awake body faster than 1 cm/s touches one or the forces on one get
-        out of balance by half its weight; awake, a loaded bed rings on its fresh contacts and
-        every rock is integrated until it has been still for 20 ms.
+        ``wall_height`` high (default twice the bed height). A bed with its contact history
+        (``Bed.contacts``, from :func:`rockfrag.bed.rest_bed`) gets it back
+        (``rockfrag_core`` ``World::restore_contact_history``: the contacts' tangential springs),
+        so it starts in balance where it stopped; without it every contact starts with no
+        tangential spring and a rock is out of balance by the friction that held it. With
+        ``asleep`` the rocks start asleep with the forces of their contacts (``World::start_asleep``):
+        they cost nothing until an awake body faster than 1 cm/s touches one or the forces on one
+        change by half its weight.
         """
         material = material if material is not None else bed.material
+        first_wall = self._sim.wall_count
         if walls:
             self.add_box(bed.length, bed.width, wall_height or 2.0 * bed.height, bed.wall_material)
         ids = [self._sim.add_body(np.ascontiguousarray(v, dtype=np.float64), material, tuple(p), tuple(q),
                                   (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), False, bool(breakable))
                for v, p, q in zip(bed.vertices, bed.positions, bed.orientations)]
+        if bed.contacts is not None:
+            pairs, springs = bed.contacts["pairs"], bed.contacts["springs"]
+            keep = np.ones(len(pairs), dtype=bool) if walls else pairs[:, 1] >= 0
+            self._sim.restore_contact_history(ids, first_wall, np.ascontiguousarray(pairs[keep], dtype=np.int64),
+                                              np.ascontiguousarray(springs[keep], dtype=np.float64))
         if asleep:
             self._sim.start_asleep(ids)
         return np.asarray(ids, dtype=np.uint64)

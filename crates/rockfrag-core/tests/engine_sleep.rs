@@ -84,37 +84,62 @@ fn a_sleeper_whose_support_goes_away_wakes_and_falls() {
     assert!(!w.asleep_flags()[ia] && (fallen - expected).abs() < 0.02 * expected, "fallen {fallen}, expected {expected}");
 }
 
-/// A settled pile loaded in a fresh world (as a bed file is: shapes and poses, no contact
-/// history) and started asleep sleeps on with the forces of its overlaps: none moves while
-/// nothing touches it, though its fresh contacts (no tangential springs) leave rocks out of
-/// balance by a fair part of their weight; a rock dropped on it wakes those it reaches. Loaded
-/// awake, the same pile rings on those contacts and stays awake.
-#[test]
-fn a_pile_loaded_asleep_sleeps_on_with_its_forces_until_an_impact_wakes_it() {
-    // Settled elastically (ε = 1, damped by the deposition's contact damping), as a deposition
-    // ends: its forces are those of the loading line, F = K δ, which a fresh world rebuilds from
-    // the overlaps (with ε < 1 a settled contact sits on its unloading line, far below K δ).
+/// The pile settled elastically (ε = 1, damped by a deposition's contact damping), as a
+/// deposition ends: its forces are those of the loading line, F = K δ, which a fresh world
+/// rebuilds from the overlaps (with ε < 1 a settled contact sits on its unloading line, far below
+/// K δ). Then stopped: every velocity zero.
+fn settled_elastic_pile() -> World {
     let mut pile = poured_pile(1.0);
     pile.set_numerical_damping(5.0);
     pile.set_contact_damping(0.3);
     pile.step((2.5 / pile.dt()) as usize).unwrap();
-    let loaded = |asleep: bool| {
-        let mut w = World::new(Vec3::new(0.0, 0.0, -9.81));
-        let m = w.add_material(pile.materials()[0].clone()).unwrap();
-        w.add_box(0.35, 0.35, 2.0, m);
-        let ids: Vec<u64> = (0..ROCKS)
-            .map(|k| {
-                let id = pile.body_ids()[k];
-                let desc = BodyDesc { orientation: pile.orientations()[k], ..body(pile.shape(id).unwrap().clone(), m, pile.positions()[k], Vec3::ZERO) };
-                w.add_body(desc).unwrap()
-            })
-            .collect();
-        if asleep {
-            w.start_asleep(&ids).unwrap();
-        }
-        (w, m)
-    };
-    let (mut w, m) = loaded(true);
+    pile.set_numerical_damping(0.0);
+    pile.set_contact_damping(0.0);
+    for id in pile.body_ids().to_vec() {
+        pile.set_velocity(id, Vec3::ZERO).unwrap();
+        pile.set_angular_velocity(id, Vec3::ZERO).unwrap();
+    }
+    pile
+}
+
+/// `pile` loaded in a fresh world as a bed file is (shapes and poses), with its contacts'
+/// tangential springs if `history`, started asleep if `asleep`; the world, its rock material and
+/// the rocks' ids.
+fn loaded(pile: &World, history: bool, asleep: bool) -> (World, usize, Vec<u64>) {
+    let mut w = World::new(Vec3::new(0.0, 0.0, -9.81));
+    let m = w.add_material(pile.materials()[0].clone()).unwrap();
+    w.add_box(0.35, 0.35, 2.0, m);
+    let ids: Vec<u64> = (0..ROCKS)
+        .map(|k| {
+            let id = pile.body_ids()[k];
+            let desc = BodyDesc { orientation: pile.orientations()[k], ..body(pile.shape(id).unwrap().clone(), m, pile.positions()[k], Vec3::ZERO) };
+            w.add_body(desc).unwrap()
+        })
+        .collect();
+    if history {
+        let saved = pile.contact_history(pile.body_ids(), 0);
+        assert_eq!(w.restore_contact_history(&ids, 0, &saved).unwrap(), saved.len(), "every kept contact touches again");
+    }
+    if asleep {
+        w.start_asleep(&ids).unwrap();
+    }
+    (w, m, ids)
+}
+
+/// Largest surface speed |v| + |ω| r of the first ROCKS bodies (m/s), r the half size.
+fn max_speed(w: &World) -> f64 {
+    (0..ROCKS).map(|i| w.velocities()[i].length() + w.angular_velocities()[i].length() * 0.5 * w.sizes()[i]).fold(0.0, f64::max)
+}
+
+/// A settled pile loaded in a fresh world without its contact history and started asleep sleeps
+/// on with the forces of its overlaps: none moves while nothing touches it, though its fresh
+/// contacts (no tangential springs) leave rocks out of balance by a fair part of their weight; a
+/// rock dropped on it wakes those it reaches. Loaded awake, the same pile rings on those contacts
+/// and stays awake.
+#[test]
+fn a_pile_loaded_asleep_sleeps_on_with_its_forces_until_an_impact_wakes_it() {
+    let pile = settled_elastic_pile();
+    let (mut w, m, _) = loaded(&pile, false, true);
     let g = 9.81;
     let unbalanced: Vec<f64> = (0..ROCKS).map(|i| (w.contact_forces()[i] + w.masses()[i] * Vec3::new(0.0, 0.0, -g)).length() / (w.masses()[i] * g)).collect();
     println!("imbalance of the loaded rocks, in weights: {unbalanced:.3?}");
@@ -123,7 +148,7 @@ fn a_pile_loaded_asleep_sleeps_on_with_its_forces_until_an_impact_wakes_it() {
     w.step((0.05 / w.dt()) as usize).unwrap();
     assert!(w.asleep_flags().iter().all(|&a| a) && w.positions() == &start[..], "nothing touched the pile: it sleeps on, unmoved");
     assert!(w.contacts().len() > ROCKS, "the sleepers' contacts keep their forces");
-    let (mut awake, _) = loaded(false);
+    let (mut awake, _, _) = loaded(&pile, false, false);
     awake.step((0.05 / awake.dt()) as usize).unwrap();
     let ringing = awake.asleep_flags().iter().filter(|&&a| !a).count();
     println!("loaded awake: {ringing}/{ROCKS} still awake after 0.05 s");
@@ -134,4 +159,47 @@ fn a_pile_loaded_asleep_sleeps_on_with_its_forces_until_an_impact_wakes_it() {
     let after = w.asleep_flags()[..ROCKS].iter().filter(|&&a| a).count();
     println!("asleep 0.1 s after a rock fell on the pile: {after}/{ROCKS}");
     assert!(after < ROCKS - 5);
+}
+
+/// Loaded with its contacts' tangential springs (`World::contact_history`), a stopped pile
+/// restarts where it stopped: stepped undamped beside the pile itself it stays with it to
+/// round-off (the shapes are re-centred on loading), its rocks in balance and still; loaded
+/// without the springs it is out of balance and moves.
+#[test]
+fn a_pile_loaded_with_its_contact_history_restarts_where_it_stopped() {
+    let mut pile = settled_elastic_pile();
+    pile.set_sleep(SleepSettings { enabled: false, ..pile.sleep_settings() });
+    let (mut kept, _, _) = loaded(&pile, true, false);
+    let (mut fresh, _, _) = loaded(&pile, false, false);
+    let g = Vec3::new(0.0, 0.0, -9.81);
+    let imbalance = |w: &World| (0..ROCKS).map(|i| (w.contact_forces()[i] + w.masses()[i] * g).length() / (w.masses()[i] * 9.81)).fold(0.0, f64::max);
+    println!("largest imbalance (weights): pile {:.3e}, loaded with history {:.3e}, without {:.3e}", imbalance(&pile), imbalance(&kept), imbalance(&fresh));
+    for w in [&mut kept, &mut fresh] {
+        w.set_sleep(SleepSettings { enabled: false, ..w.sleep_settings() });
+    }
+    let steps = (0.05 / pile.dt()) as usize;
+    let (mut apart_kept, mut apart_fresh, mut speed_kept, mut speed_fresh) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..steps / 50 {
+        for w in [&mut pile, &mut kept, &mut fresh] {
+            w.step(50).unwrap();
+        }
+        let apart = |w: &World| (0..ROCKS).map(|i| w.positions()[i].distance(pile.positions()[i])).fold(0.0, f64::max);
+        (apart_kept, apart_fresh) = (apart_kept.max(apart(&kept)), apart_fresh.max(apart(&fresh)));
+        (speed_kept, speed_fresh) = (speed_kept.max(max_speed(&kept)), speed_fresh.max(max_speed(&fresh)));
+    }
+    println!("over 0.05 s undamped: farthest from the pile {apart_kept:.3e} m with history, {apart_fresh:.3e} m without; fastest {speed_kept:.3e} vs {speed_fresh:.3e} m/s");
+    assert!(imbalance(&kept) < 1e-6 + imbalance(&pile) * 1.001 && imbalance(&fresh) > 0.1);
+    assert!(apart_kept < 1e-9 && apart_fresh > 1e3 * apart_kept.max(1e-12), "{apart_kept} vs {apart_fresh}");
+    assert!(speed_fresh > 10.0 * speed_kept.max(1e-9), "{speed_kept} vs {speed_fresh}");
+}
+
+#[test]
+fn a_contact_history_that_names_no_body_of_the_list_is_refused() {
+    let pile = settled_elastic_pile();
+    let saved = pile.contact_history(pile.body_ids(), 0);
+    let (mut w, _, ids) = loaded(&pile, false, false);
+    let err = w.restore_contact_history(&ids[..ROCKS - 1], 0, &saved).unwrap_err().to_string();
+    assert!(err.contains("contact history body"), "{err}");
+    let err = w.restore_contact_history(&ids, 3, &saved).unwrap_err().to_string();
+    assert!(err.contains("contact history wall"), "{err}");
 }

@@ -2,7 +2,9 @@
 //! and depositing it again with the same seed gives a bit-identical bed, on 1 and on 2 threads.
 use rockfrag_core::geometry::RockParams;
 use rockfrag_core::material::Material;
-use rockfrag_core::scenario::{deposit_bed, BedSpec, Deposit, DepositSettings};
+use rockfrag_core::dynamics::{BodyDesc, SleepSettings, World};
+use rockfrag_core::math::Vec3;
+use rockfrag_core::scenario::{deposit_bed, rest_bed, BedSpec, Deposit, DepositSettings};
 
 /// 300 ore rocks of 0.2 m in a 2 m x 2 m box (a bed ≈ 3 d deep), settled at f_s = 1e-3: the soft stage is
 /// then the last one (the stiffening stages are tested from Python on a small bed).
@@ -82,4 +84,41 @@ fn buried_rocks_are_held_while_the_pile_is_poured_and_freed_before_it_settles() 
     assert!(reports[poured..].iter().all(|&(_, fixed)| fixed == 0), "all are freed before the settle stage");
     let last = deposit.stages.iter().rev().find(|s| s.stage != "hold").unwrap();
     assert!(last.kinetic_ratio <= settings.kinetic_tolerance && last.drift_speed <= settings.max_speed, "{last:?}");
+}
+
+/// A small deposited bed rested with its contact history (`rest_bed`), loaded with it as
+/// `rockfrag.Simulation.add_bed` does and stepped undamped with sleeping off, holds still: its
+/// rocks stay within 0.1 mm and slower than the engine's wake speed (1 cm/s), while the same
+/// bed loaded without its history (as a bed file without it is) moves ten times as fast.
+#[test]
+fn a_bed_rested_with_its_contact_history_restarts_in_balance() {
+    let spec = BedSpec { count: 60, length: 1.0, width: 1.0, ..spec() };
+    let settings = DepositSettings::default();
+    let deposit = deposit_bed(&spec, &settings, &mut |_| Ok(())).unwrap();
+    let (rested, contacts) = rest_bed(&spec, &deposit.bed, &settings, &mut |_| Ok(())).unwrap();
+    assert_eq!(rested.stages[0].stage, "rest");
+    assert!(contacts.len() > spec.count, "{} contacts", contacts.len());
+    let run = |history: bool| {
+        let mut w = World::new(Vec3::new(0.0, 0.0, -spec.gravity));
+        let m = w.add_material(spec.material.clone()).unwrap();
+        let wall = w.add_material(spec.wall_material.clone()).unwrap();
+        w.add_box(spec.length, spec.width, 1.0, wall);
+        let ids: Vec<u64> = rested.bed.rocks.iter().map(|r| w.add_body(BodyDesc { orientation: r.orientation, ..BodyDesc::new(r.shape.clone(), m, r.position) }).unwrap()).collect();
+        if history {
+            let restored = w.restore_contact_history(&ids, 0, &contacts).unwrap();
+            assert!(restored + 2 >= contacts.len(), "{restored} of {} contacts touch again", contacts.len());
+        }
+        w.set_sleep(SleepSettings { enabled: false, ..SleepSettings::default() });
+        let start = w.positions().to_vec();
+        let (mut moved, mut speed) = (0.0f64, 0.0f64);
+        for _ in 0..20 {
+            w.step(50).unwrap();
+            moved = moved.max(w.positions().iter().zip(&start).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max));
+            speed = speed.max(w.velocities().iter().map(|v| v.length()).fold(0.0, f64::max));
+        }
+        (moved, speed)
+    };
+    let ((moved, speed), (moved_fresh, speed_fresh)) = (run(true), run(false));
+    println!("1000 steps undamped: with its history moved {moved:.3e} m, fastest {speed:.3e} m/s; without {moved_fresh:.3e} m, {speed_fresh:.3e} m/s");
+    assert!(moved < 1e-4 && speed < 1e-2 && speed_fresh > 10.0 * speed, "{moved} {speed} {speed_fresh}");
 }

@@ -10,7 +10,8 @@ use crate::geometry::vec3_rows;
 use crate::simulation::quaternion;
 use numpy::PyReadonlyArray2;
 use rockfrag_core::geometry::ConvexPolyhedron;
-use rockfrag_core::scenario::{deposit_bed as core_deposit_bed, tile_bed as core_tile_bed, Bed, BedRock, BedSpec, Deposit, DepositProgress, DepositSettings, Progress};
+use rockfrag_core::dynamics::SavedContactee;
+use rockfrag_core::scenario::{deposit_bed as core_deposit_bed, rest_bed as core_rest_bed, tile_bed as core_tile_bed, Bed, BedRock, BedSpec, Deposit, DepositProgress, DepositSettings, Progress};
 
 /// Set the `f64` fields named in `fields` from `overrides` (a value of None keeps the
 /// default); an unknown key is a ValueError that lists the allowed ones.
@@ -136,7 +137,7 @@ fn bed_spec(count: usize, particle_size: f64, length: f64, width: f64, material:
 
 /// Run `work` with the GIL released, calling `progress(dict)` with each report (Ctrl-C
 /// aborts); an exception raised by `progress` is re-raised as it was.
-fn with_progress(py: Python<'_>, progress: Option<Py<PyAny>>, work: impl FnOnce(Progress) -> Result<Deposit, String> + Send) -> PyResult<Deposit> {
+fn with_progress<T: Send>(py: Python<'_>, progress: Option<Py<PyAny>>, work: impl FnOnce(Progress) -> Result<T, String> + Send) -> PyResult<T> {
     let mut callback_error: Option<PyErr> = None;
     let result = py.detach(|| {
         let mut report = |p: &DepositProgress| -> Result<(), String> {
@@ -225,11 +226,46 @@ fn deposit_bed<'py>(
     deposit_dict(py, &deposit)
 }
 
+/// The bed given by `inputs`, the dict of what it was deposited from (the Python `Bed.inputs`:
+/// count, particle_size, length, width, gravity, seed, rock_params, settings), its materials, and
+/// its arrays (`vertices`: list of (n_i, 3) body-frame arrays, `positions` (N, 3),
+/// `orientations` (N, 4) as (w, x, y, z)): its spec, its deposition settings and its rocks.
+fn given_bed(
+    inputs: &Bound<'_, PyDict>,
+    material: &PyMaterial,
+    wall_material: &PyMaterial,
+    vertices: &[PyReadonlyArray2<'_, f64>],
+    positions: &PyReadonlyArray2<'_, f64>,
+    orientations: &PyReadonlyArray2<'_, f64>,
+) -> PyResult<(BedSpec, DepositSettings, Bed)> {
+    let item = |key: &str| inputs.get_item(key)?.ok_or_else(|| PyValueError::new_err(format!("the bed's inputs have no {key}")));
+    let (length, width, particle_size): (f64, f64, f64) = (item("length")?.extract()?, item("width")?.extract()?, item("particle_size")?.extract()?);
+    let rock_params = item("rock_params")?;
+    let spec = bed_spec(item("count")?.extract()?, particle_size, length, width, material, wall_material, item("gravity")?.extract()?, item("seed")?.extract()?, rock_params.cast()?)?;
+    let settings = deposit_settings(item("settings")?.cast()?)?;
+    let (positions, orientations) = (vec3_rows("positions", positions)?, orientations.as_array());
+    if vertices.len() != positions.len() || orientations.shape() != [positions.len(), 4] {
+        return Err(PyValueError::new_err(format!(
+            "the bed's arrays do not fit together: {} vertex arrays, positions ({}, 3), orientations {:?}",
+            vertices.len(),
+            positions.len(),
+            orientations.shape()
+        )));
+    }
+    let rocks = vertices
+        .iter()
+        .zip(positions)
+        .zip(orientations.rows())
+        .map(|((v, position), q)| {
+            let shape = ConvexPolyhedron::from_points(&vec3_rows("vertices", v)?).map_err(value_error)?;
+            Ok(BedRock { shape, position, orientation: quaternion([q[0], q[1], q[2], q[3]], "orientation")? })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    Ok((spec, settings, Bed { length, width, particle_size, rocks }))
+}
+
 /// Tile a deposited cell `tiles` = [nx, ny] times by mirror images across its side walls, relax
-/// and hold it (`rockfrag_core::scenario::tile_bed`). The cell is given by `inputs`, the dict of
-/// what it was deposited from (the Python `Bed.inputs`: count, particle_size, length, width,
-/// gravity, seed, rock_params, settings), its materials, and its arrays (`vertices`: list of
-/// (n_i, 3) body-frame arrays, `positions` (N, 3), `orientations` (N, 4) as (w, x, y, z)).
+/// and hold it (`rockfrag_core::scenario::tile_bed`); the cell as `given_bed` reads it.
 /// Returns the dict of `deposit_bed` for the tiled bed (its stages: the relax and the holds).
 #[pyfunction]
 #[pyo3(signature = (inputs, material, wall_material, vertices, positions, orientations, tiles, progress = None))]
@@ -245,32 +281,42 @@ fn tile_bed<'py>(
     tiles: [usize; 2],
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let item = |key: &str| inputs.get_item(key)?.ok_or_else(|| PyValueError::new_err(format!("the cell's inputs have no {key}")));
-    let (length, width, particle_size): (f64, f64, f64) = (item("length")?.extract()?, item("width")?.extract()?, item("particle_size")?.extract()?);
-    let rock_params = item("rock_params")?;
-    let spec = bed_spec(item("count")?.extract()?, particle_size, length, width, material, wall_material, item("gravity")?.extract()?, item("seed")?.extract()?, rock_params.cast()?)?;
-    let settings = deposit_settings(item("settings")?.cast()?)?;
-    let (positions, orientations) = (vec3_rows("positions", &positions)?, orientations.as_array());
-    if vertices.len() != positions.len() || orientations.shape() != [positions.len(), 4] {
-        return Err(PyValueError::new_err(format!(
-            "the cell's arrays do not fit together: {} vertex arrays, positions ({}, 3), orientations {:?}",
-            vertices.len(),
-            positions.len(),
-            orientations.shape()
-        )));
-    }
-    let rocks = vertices
-        .iter()
-        .zip(positions)
-        .zip(orientations.rows())
-        .map(|((v, position), q)| {
-            let shape = ConvexPolyhedron::from_points(&vec3_rows("vertices", v)?).map_err(value_error)?;
-            Ok(BedRock { shape, position, orientation: quaternion([q[0], q[1], q[2], q[3]], "orientation")? })
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    let cell = Bed { length, width, particle_size, rocks };
+    let (spec, settings, cell) = given_bed(inputs, material, wall_material, &vertices, &positions, &orientations)?;
     let deposit = with_progress(py, progress, |report| core_tile_bed(&spec, &cell, tiles, &settings, report))?;
     deposit_dict(py, &deposit)
+}
+
+/// Relax a settled bed in a fresh world until at rest and keep its contact history
+/// (`rockfrag_core::scenario::rest_bed`); the bed as `given_bed` reads it. Returns the dict of
+/// `deposit_bed` (one stage, "rest") with `contact_pairs` (M, 2) int64, rock positions a, b (a
+/// wall of the box as −1 − its index: floor, −x, +x, −y, +y) and `contact_springs` (M, 3), the
+/// tangential spring force on a (N).
+#[pyfunction]
+#[pyo3(signature = (inputs, material, wall_material, vertices, positions, orientations, progress = None))]
+#[allow(clippy::too_many_arguments)]
+fn rest_bed<'py>(
+    py: Python<'py>,
+    inputs: &Bound<'py, PyDict>,
+    material: &PyMaterial,
+    wall_material: &PyMaterial,
+    vertices: Vec<PyReadonlyArray2<'py, f64>>,
+    positions: PyReadonlyArray2<'py, f64>,
+    orientations: PyReadonlyArray2<'py, f64>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (spec, settings, bed) = given_bed(inputs, material, wall_material, &vertices, &positions, &orientations)?;
+    let (deposit, contacts) = with_progress(py, progress, |report| core_rest_bed(&spec, &bed, &settings, report))?;
+    let d = deposit_dict(py, &deposit)?;
+    let pairs = contacts.iter().map(|c| {
+        let b = match c.b {
+            SavedContactee::Body(k) => k as i64,
+            SavedContactee::Wall(w) => -1 - w as i64,
+        };
+        [c.a as i64, b]
+    });
+    d.set_item("contact_pairs", rows(py, pairs))?;
+    d.set_item("contact_springs", rows(py, contacts.iter().map(|c| c.spring.to_array())))?;
+    Ok(d)
 }
 
 /// The default deposition settings as a dict (one source of truth for the Python side).
@@ -302,5 +348,6 @@ fn deposit_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(deposit_bed, m)?)?;
     m.add_function(wrap_pyfunction!(tile_bed, m)?)?;
+    m.add_function(wrap_pyfunction!(rest_bed, m)?)?;
     m.add_function(wrap_pyfunction!(deposit_defaults, m)?)
 }

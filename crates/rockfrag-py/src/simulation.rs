@@ -7,7 +7,7 @@ use numpy::{PyArray1, PyArray2, PyReadonlyArray2, ToPyArray};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rockfrag_core::dynamics::{BodyDesc, Contactee, SleepSettings, TimeStep, World};
+use rockfrag_core::dynamics::{BodyDesc, Contactee, SavedContact, SavedContactee, SleepSettings, TimeStep, World};
 use rockfrag_core::geometry::ConvexPolyhedron;
 use rockfrag_core::material::Material;
 use rockfrag_core::math::{Rot3, Vec3};
@@ -110,6 +110,28 @@ impl PySimulation {
         self.sim.world.start_asleep(&ids).map_err(value_error)
     }
 
+    /// Put back a bed's contact history (`World::restore_contact_history`): `pairs` (M, 2) int64
+    /// of positions in `ids` (a wall as −1 − its index counted from `first_wall`), `springs`
+    /// (M, 3) the tangential spring force on the first (N). Returns how many were restored.
+    fn restore_contact_history(&mut self, py: Python<'_>, ids: Vec<u64>, first_wall: usize, pairs: PyReadonlyArray2<'_, i64>, springs: PyReadonlyArray2<'_, f64>) -> PyResult<usize> {
+        let (pairs, springs) = (pairs.as_array(), vec3_rows("springs", &springs)?);
+        if pairs.ncols() != 2 || pairs.nrows() != springs.len() {
+            return Err(PyValueError::new_err(format!("contact history: pairs {:?} and springs ({}, 3) do not fit together: must be (M, 2) and (M, 3)", pairs.shape(), springs.len())));
+        }
+        let saved = pairs
+            .rows()
+            .into_iter()
+            .zip(springs)
+            .map(|(p, spring)| {
+                let a = usize::try_from(p[0]).map_err(|_| PyValueError::new_err(format!("contact history: body position {} is not allowed: must be >= 0", p[0])))?;
+                let b = if p[1] >= 0 { SavedContactee::Body(p[1] as usize) } else { SavedContactee::Wall((-1 - p[1]) as usize) };
+                Ok(SavedContact { a, b, spring })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let world = &mut self.sim.world;
+        py.detach(|| world.restore_contact_history(&ids, first_wall, &saved)).map_err(value_error)
+    }
+
     /// Add the rigid plane through `point` with outward (into the domain) `normal`; returns its index.
     fn add_plane(&mut self, point: [f64; 3], normal: [f64; 3], material: &PyMaterial) -> PyResult<usize> {
         let material = self.material_id(material)?;
@@ -131,6 +153,12 @@ impl PySimulation {
     }
 
     /// Whether slow bodies are put to sleep (the engine's default: on).
+    /// Number of walls added so far (the next wall's index).
+    #[getter]
+    fn wall_count(&self) -> usize {
+        self.sim.world.walls().len()
+    }
+
     #[getter]
     fn get_sleep(&self) -> bool {
         self.sim.world.sleep_settings().enabled

@@ -177,9 +177,13 @@ KEYS: tuple[Key, ...] = (
         nullable=True, recorded_when_given=True),
     Key("bed", "start_asleep", bool, False, "-", "the bed rocks start asleep with the forces of their "
         "contacts: not integrated until an awake body faster than 1 cm/s touches one or its forces change "
-        "by half its weight (false: they start awake and ring on their fresh contacts "
-        "until still for 20 ms)",
+        "by half its weight (false: they start awake)",
         recorded_when_given=True),
+    Key("bed", "contact_history", bool, None, "-", "relax the deposited bed once more with its contacts' "
+        "tangential springs kept (rockfrag.bed.rest_bed, cached beside the bed) and load it with them, so "
+        "that it starts in balance where it stopped (false: positions only, each rock out of balance by "
+        "the friction that held it, ringing at ~1 cm/s once awake; default: as bed.start_asleep)",
+        nullable=True, recorded_when_given=True),
     *_shape_keys("bed", "bed rocks"),
     Key("bed", "seed", int, None, "-", "bed seed (default: derived from the run seed; in a sweep from "
         "the sweep seed and the repeat, so all grid points of a repeat share a bed)",

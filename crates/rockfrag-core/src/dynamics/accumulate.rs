@@ -7,18 +7,40 @@
 //! are booked for pairs evaluated this step (one body moving before any waking), per half,
 //! and added in half order; waking by a fast neighbour then runs over the touching pairs in
 //! pair order, reading only their gates (`PairGate::touching`).
+//!
+//! A sleeping body none of whose pairs was evaluated this step keeps its sums: its pairs are
+//! all frozen with the forces they had when it was last summed (a pair of two bodies at rest is
+//! not re-evaluated, and the broad phase never drops a touching pair of bodies that have not
+//! moved), so the sum would come out the same. Only the bodies that move or touch an evaluated
+//! pair (`HalfSums::summed`) are summed, and a pair is read only if one of its bodies is: a bed
+//! asleep costs the pass over the gates and the bodies' flags, not the reading of its pairs
+//! (measured on the 41 275-rock bed, see bench/RESULTS.md). The sums of the bodies summed are
+//! those of every pair in order, as before: the same bits.
 use super::body::{moving, Bodies};
 use super::world::World;
 use crate::contact::history::{Contactee, PairGate, PairState};
 use crate::math::Vec3;
 
-/// Per-body sums of one half of the pairs.
+/// Per-body sums of the second half of the pairs, and which bodies are summed this step.
 #[derive(Clone, Debug, Default)]
 pub(super) struct HalfSums {
     forces: Vec<Vec3>,
     torques: Vec<Vec3>,
     loading: Vec<f64>,
     peaks: Vec<Option<(Vec3, f64)>>,
+    /// Whether body i is summed this step: it is not asleep, it fell asleep since the last
+    /// accumulation, or a pair of it was evaluated.
+    summed: Vec<bool>,
+    /// The sleep flags after the last accumulation; empty after a structural change (the
+    /// indices moved: every body is summed once).
+    was_asleep: Vec<bool>,
+}
+
+impl HalfSums {
+    /// Forget which bodies slept (the bodies' indices changed): all are summed next time.
+    pub(super) fn forget(&mut self) {
+        self.was_asleep.clear();
+    }
 }
 
 /// Where one half's sums go: the bodies' own arrays or a [`HalfSums`].
@@ -30,12 +52,14 @@ struct Sums<'a> {
 }
 
 impl Sums<'_> {
-    /// Zero every sum.
-    fn clear(&mut self) {
-        self.forces.fill(Vec3::ZERO);
-        self.torques.fill(Vec3::ZERO);
-        self.loading.fill(0.0);
-        self.peaks.fill(None);
+    /// Zero the sums of the bodies summed.
+    fn clear(&mut self, summed: &[bool]) {
+        for i in (0..summed.len()).filter(|&i| summed[i]) {
+            self.forces[i] = Vec3::ZERO;
+            self.torques[i] = Vec3::ZERO;
+            self.loading[i] = 0.0;
+            self.peaks[i] = None;
+        }
     }
 
     /// Add loading work `work` delivered to body i at `point`.
@@ -70,8 +94,9 @@ impl Flags<'_> {
     }
 }
 
-/// Sum the touching pairs among `pairs` (those that have a geometry) into `sums`, in order.
-fn sum_pairs<'p>(pairs: impl Iterator<Item = &'p PairState>, flags: &Flags, sums: &mut Sums) -> Booked {
+/// Sum the touching pairs among `pairs` (those that have a geometry) into `sums`, in order, for
+/// the bodies summed.
+fn sum_pairs<'p>(pairs: impl Iterator<Item = &'p PairState>, flags: &Flags, summed: &[bool], sums: &mut Sums) -> Booked {
     let mut booked = Booked::default();
     for p in pairs {
         let Some(g) = p.geometry else { continue };
@@ -85,10 +110,12 @@ fn sum_pairs<'p>(pairs: impl Iterator<Item = &'p PairState>, flags: &Flags, sums
         if flags.newborn[ia] || is_body && flags.newborn[ib] {
             booked.adopted += p.adopted;
         }
-        sums.forces[ia] += p.force_a;
-        sums.torques[ia] += p.torque_a;
-        sums.load(ia, g.point, p.share_a * p.loading_work);
-        if is_body {
+        if summed[ia] {
+            sums.forces[ia] += p.force_a;
+            sums.torques[ia] += p.torque_a;
+            sums.load(ia, g.point, p.share_a * p.loading_work);
+        }
+        if is_body && summed[ib] {
             sums.forces[ib] -= p.force_a;
             sums.torques[ib] += p.torque_b;
             sums.load(ib, g.point, p.share_b * p.loading_work);
@@ -97,9 +124,10 @@ fn sum_pairs<'p>(pairs: impl Iterator<Item = &'p PairState>, flags: &Flags, sums
     booked
 }
 
-/// The touching body pairs of `pairs[range]` (by their gates).
-fn touching<'p>(pairs: &'p [PairState], gates: &'p [PairGate], range: std::ops::Range<usize>) -> impl Iterator<Item = &'p PairState> {
-    pairs[range.clone()].iter().zip(&gates[range]).filter(|(_, gate)| gate.touching).map(|(p, _)| p)
+/// The touching body pairs of `pairs[range]` with a body summed (by their gates: the pair states
+/// of the others are not read).
+fn touching<'p>(pairs: &'p [PairState], gates: &'p [PairGate], summed: &'p [bool], range: std::ops::Range<usize>) -> impl Iterator<Item = &'p PairState> {
+    pairs[range.clone()].iter().zip(&gates[range]).filter(|(_, gate)| gate.touching && (summed[gate.ia as usize] || summed[gate.ib as usize])).map(|(p, _)| p)
 }
 
 impl World {
@@ -112,6 +140,17 @@ impl World {
         half.loading.resize(n, 0.0);
         half.peaks.resize(n, None);
         let Bodies { forces, torques, loading_energies, peak_contacts, fixed, asleep, newborn, .. } = &mut self.bodies;
+        half.summed.clear();
+        if half.was_asleep.len() == n {
+            half.summed.extend(asleep.iter().zip(&half.was_asleep).map(|(&now, &before)| !(now && before)));
+        } else {
+            half.summed.resize(n, true);
+        }
+        for gate in self.gates.iter().filter(|gate| gate.evaluated) {
+            half.summed[gate.ia as usize] = true;
+            half.summed[gate.ib as usize] = true;
+        }
+        let summed = &half.summed;
         let flags = Flags { fixed, asleep, newborn };
         let mut first = Sums { forces, torques, loading: loading_energies, peaks: peak_contacts };
         let mut second = Sums { forces: &mut half.forces, torques: &mut half.torques, loading: &mut half.loading, peaks: &mut half.peaks };
@@ -119,15 +158,16 @@ impl World {
         let mid = pairs.len() / 2;
         let (booked_first, booked_second) = rayon::join(
             || {
-                first.clear();
-                sum_pairs(touching(pairs, gates, 0..mid), &flags, &mut first)
+                first.clear(summed);
+                sum_pairs(touching(pairs, gates, summed, 0..mid), &flags, summed, &mut first)
             },
             || {
-                second.clear();
-                sum_pairs(touching(pairs, gates, mid..pairs.len()).chain(wall_pairs), &flags, &mut second)
+                second.clear(summed);
+                let walls = wall_pairs.iter().filter(|p| summed[p.ia]);
+                sum_pairs(touching(pairs, gates, summed, mid..pairs.len()).chain(walls), &flags, summed, &mut second)
             },
         );
-        for i in 0..n {
+        for i in (0..n).filter(|&i| summed[i]) {
             first.forces[i] += second.forces[i];
             first.torques[i] += second.torques[i];
             first.loading[i] += second.loading[i];
@@ -156,7 +196,8 @@ impl World {
         // against the forces it was loaded with (`Bodies::held_at`).
         let (g, unbalanced_wake) = (self.gravity.length(), self.sleep.unbalanced_wake);
         for i in 0..b.len() {
-            if b.asleep[i] {
+            // A sleeper not summed has the sums it had when it was last judged (it slept then).
+            if b.asleep[i] && self.half_sums.summed[i] {
                 let weight = b.masses[i] * g;
                 let (force, torque) = b.held_at[i].unwrap_or((-(b.masses[i] * self.gravity), Vec3::ZERO));
                 let unbalanced = (b.forces[i] - force).length() > unbalanced_wake * weight
@@ -166,5 +207,7 @@ impl World {
                 }
             }
         }
+        self.half_sums.was_asleep.clear();
+        self.half_sums.was_asleep.extend_from_slice(&self.bodies.asleep);
     }
 }

@@ -2,6 +2,7 @@
 //! energy bookkeeping, sleeping, and the [`World`] that ties them to the contact layer.
 mod accumulate;
 pub mod body;
+pub mod contact_history;
 pub mod energy;
 pub mod error;
 pub mod parallel;
@@ -16,6 +17,7 @@ mod world_material;
 mod world_step;
 
 pub use body::{BodyDesc, BodyId};
+pub use contact_history::{SavedContact, SavedContactee};
 pub use energy::EnergyBalance;
 pub use error::EngineError;
 pub use sleep::SleepSettings;

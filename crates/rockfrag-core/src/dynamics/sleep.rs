@@ -45,12 +45,11 @@ impl super::World {
     /// those forces (see the module documentation). A settled bed loaded this way costs nothing
     /// until something wakes it: an awake body faster than `wake_speed` touching it, or its
     /// forces changing by more than `unbalanced_wake` of its weight from those it was loaded with
-    /// (`Bodies::held_at`). Not from its weight: loaded from a bed file, a rock's contacts have
-    /// no tangential springs yet, and the normal forces alone leave it out of balance by 0.3–0.8
-    /// of its weight (quartiles measured on a deposited 96-rock bed; up to 1.5), which the
-    /// awake rock takes up by slipping a few µm (what the deposition's hold shows). Added awake
-    /// instead, a loaded bed rings on those fresh contacts, and every rock is integrated until
-    /// it has been quiet for `duration` (measured: 92 of 96 still awake after 0.1 s).
+    /// (`Bodies::held_at`). Not from its weight: loaded from a bed file without its contact
+    /// history (`World::restore_contact_history`), a rock's contacts have no tangential springs,
+    /// and the normal forces alone leave it out of balance by 0.3–0.8 of its weight (quartiles
+    /// measured on a deposited 96-rock bed; up to 1.5), which the awake rock takes up by slipping
+    /// a few µm, ringing at ~1 cm/s (and waking its neighbours) as it does.
     pub fn start_asleep(&mut self, ids: &[super::BodyId]) -> Result<(), super::EngineError> {
         let indices = ids.iter().map(|&id| self.body_index(id).ok_or(super::EngineError::UnknownBody(id))).collect::<Result<Vec<_>, _>>()?;
         super::parallel::in_pool(|| self.refresh_forces())?;

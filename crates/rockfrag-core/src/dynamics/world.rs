@@ -297,6 +297,7 @@ impl World {
 
     /// Something structural changed: pairs, forces and the time-step bound are refreshed.
     fn structure_changed(&mut self) {
+        self.half_sums.forget();
         self.pairs_dirty = true;
         self.forces_valid = false;
         self.update_bound();
@@ -568,6 +569,8 @@ impl World {
     /// Sleep settings.
     pub fn set_sleep(&mut self, s: SleepSettings) {
         self.sleep = s;
+        // Every sleeper is judged again by the new settings at the next step.
+        self.half_sums.forget();
         if !s.enabled {
             self.bodies.asleep.iter_mut().for_each(|a| *a = false);
         }

@@ -6,4 +6,4 @@ pub mod drop_weight;
 mod lattice;
 
 pub use bed::{Bed, BedRock};
-pub use deposit::{deposit_bed, mirror_tiles, tile_bed, tiled_spec, BedSpec, Deposit, DepositProgress, DepositSettings, Progress, StageReport, MAX_TILES};
+pub use deposit::{deposit_bed, mirror_tiles, rest_bed, tile_bed, tiled_spec, BedSpec, Deposit, DepositProgress, DepositSettings, Progress, StageReport, MAX_TILES};

@@ -44,8 +44,11 @@
 //!    soft pile apart, and its rocks take seconds to fall back through the voids.
 //! 5. The ramp and all that follows are elastic (ε = 1, so K_nu = K_nl): the contact forces
 //!    are then those of the loading line, F = K·δ, which is what a new simulation rebuilds from
-//!    the overlaps when the bed is loaded (the bed file keeps no contact history), so a loaded
-//!    bed starts in equilibrium instead of jumping.
+//!    the overlaps when the bed is loaded, so a loaded bed starts without jumping.
+//! 6. On request, the contact history ([`rest_bed`], `bed.contact_history`): rebuilt from its
+//!    poses, a bed's contacts have no tangential springs, and each rock is out of balance by the
+//!    friction that held it; the bed relaxed once more in a fresh world grows them, and its poses
+//!    with its springs restart in balance where they stopped (`World::restore_contact_history`).
 //!
 //! At rest means: kinetic energy ≤ `kinetic_tolerance` × the bed's potential energy scale
 //! Σ m_i g z_i, and the largest drift speed of a rock's surface ≤ `max_speed` (spec §1.2): its
@@ -59,9 +62,10 @@
 //!
 //! One file per stage, in the order they run: [`start`] (the lattice), [`pour`] (the waves),
 //! [`settle`] (settle and relax: damped until at rest), [`stiffen`] (the ramp), [`hold`] (the
-//! undamped test), [`tile`] (a cell's mirror images side by side, relaxed and held: beds larger
+//! undamped test), [`history`] (the bed with its contact history), [`tile`] (a cell's mirror images side by side, relaxed and held: beds larger
 //! than a pour can afford); [`stage`] steps a world until a stage's condition holds, judged by [`rest`];
 //! [`world`] builds the deposition's world; [`settings`] and [`reports`] are what goes in and out.
+mod history;
 mod hold;
 mod pour;
 mod reports;
@@ -76,6 +80,7 @@ mod world;
 
 pub use reports::{Deposit, DepositProgress, Progress, StageReport};
 pub use settings::{BedSpec, DepositSettings};
+pub use history::rest_bed;
 pub use tile::{mirror_tiles, tile_bed, tiled_spec, MAX_TILES};
 
 use super::bed::Bed;
