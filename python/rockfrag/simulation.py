@@ -244,9 +244,9 @@ class Simulation:
 
     # -- breakage -----------------------------------------------------------------------
     def enable_breakage(self, seed: int = 0, energy_partition: str = "compliance",
-                        min_fragment_fraction: float = 0.05, fines: str = "absorb",
+                        min_fragment_fraction: float = 0.05, fines: str = "fragments",
                         probe: bool = False, inherit_damage: float = 0.0,
-                        check_invariants: bool = False, t10_energy: str = "crossing",
+                        check_invariants: bool = False, t10_energy: str = "event_peak",
                         newborn_loading: str = "adopt", generators: str = "shells",
                         weights: str = "targets", strength_scale: float = 1.0) -> None:
         """Switch the breakage model on (spec §4) for bodies added with ``breakable=True``.

@@ -17,14 +17,14 @@
 pub enum T10Energy {
     /// E_cum at the instant P(E_cum) first exceeds U: the body breaks in that step, with that
     /// energy (Rocky's instantaneous breakage: the fragments replace the parent at the crossing).
-    #[default]
     Crossing,
     /// The peak of the stressing event that broke the body: once P(E_cum) > U the breakage is
     /// decided, but the body is replaced only when its specific contact energy e_c starts to
     /// fall (or drops below E_min), with the E_cum accumulated up to that peak. Vogel & Peukert
     /// (2004) and Shi & Kojovic (2007) write P and t10 as functions of the one energy of a
     /// stressing event, its maximum; a body that breaks on the rising flank of a load would
-    /// otherwise get the progeny of part of the event only.
+    /// otherwise get the progeny of part of the event only. Default (docs/fragmentation.md).
+    #[default]
     EventPeak,
 }
 
@@ -32,8 +32,7 @@ pub enum T10Energy {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum FinesPolicy {
     /// The fines volume is shared out to the fragments (mass and volume of the bodies are
-    /// conserved exactly; the gradings then hold no material below d_min). Default.
-    #[default]
+    /// conserved exactly; the gradings then hold no material below d_min).
     Absorb,
     /// The fines are booked: every fragment is shrunk about its centroid by the same factor so
     /// the bodies hold (1 − fines fraction) of the parent; the rest is reported as fines mass
@@ -42,7 +41,8 @@ pub enum FinesPolicy {
     /// The fines are made into fragments at the minimum size: the volume F(d_min)·V passing
     /// d_min is cut into ⌊F(d_min) V / v(d_min)⌋ equal targets of size ≥ d_min (the study's "mono-sized
     /// fragments that tend to the minimum acceptable size"); a remainder smaller than one such
-    /// fragment is absorbed.
+    /// fragment is absorbed. Default (docs/fragmentation.md).
+    #[default]
     Fragments,
 }
 
