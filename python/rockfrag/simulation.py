@@ -244,7 +244,7 @@ class Simulation:
 
     # -- breakage -----------------------------------------------------------------------
     def enable_breakage(self, seed: int = 0, energy_partition: str = "compliance",
-                        min_fragment_fraction: float = 0.05, fines: str = "fragments",
+                        min_fragment_fraction: float = 0.05, fines: str = "absorb",
                         probe: bool = False, inherit_damage: float = 0.0,
                         check_invariants: bool = False, t10_energy: str = "event_peak",
                         newborn_loading: str = "adopt", generators: str = "shells",

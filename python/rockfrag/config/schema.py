@@ -211,7 +211,7 @@ KEYS: tuple[Key, ...] = (
         "shared: in proportion to compliance, or in full to each body", choices=("compliance", "full")),
     Key("breakage", "min_fragment_fraction", float, 0.05, "-", "smallest simulated fragment, as a "
         "fraction of the parent size", Range(0.0, 1.0, low_open=True, high_open=True)),
-    Key("breakage", "fines", str, "fragments", "-", "material finer than the smallest fragment: "
+    Key("breakage", "fines", str, "absorb", "-", "material finer than the smallest fragment: "
         "\"absorb\" shares it out to the fragments, \"book\" reports it as fines mass (fragments "
         "shrunk), \"fragments\" cuts it into fragments at the minimum size (docs/fragmentation.md)",
         choices=("absorb", "book", "fragments")),

@@ -32,7 +32,8 @@ pub enum T10Energy {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum FinesPolicy {
     /// The fines volume is shared out to the fragments (mass and volume of the bodies are
-    /// conserved exactly; the gradings then hold no material below d_min).
+    /// conserved exactly; the gradings then hold no material below d_min). Default (spec §4).
+    #[default]
     Absorb,
     /// The fines are booked: every fragment is shrunk about its centroid by the same factor so
     /// the bodies hold (1 − fines fraction) of the parent; the rest is reported as fines mass
@@ -41,8 +42,7 @@ pub enum FinesPolicy {
     /// The fines are made into fragments at the minimum size: the volume F(d_min)·V passing
     /// d_min is cut into ⌊F(d_min) V / v(d_min)⌋ equal targets of size ≥ d_min (the study's "mono-sized
     /// fragments that tend to the minimum acceptable size"); a remainder smaller than one such
-    /// fragment is absorbed. Default (docs/fragmentation.md).
-    #[default]
+    /// fragment is absorbed.
     Fragments,
 }
 
