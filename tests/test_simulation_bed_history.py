@@ -32,8 +32,8 @@ def test_the_rested_bed_keeps_its_contacts_and_is_cached_beside_the_bed(beds):
     assert np.linalg.norm(springs, axis=1).max() > 0.0
     assert [s["stage"] for s in rested.stages] == [s["stage"] for s in bed.stages] + ["rest"]
     assert rested.stages[-1]["part"] == "rest" and rested.inputs == {**bed.inputs, "rest": True}
-    # The rest lets each rock slip what its fresh contacts allow: µm, not mm.
-    assert np.abs(rested.positions - bed.positions).max() < 1e-3 * 0.2
+    # The rest lets each rock slip what its fresh contacts allow: less than the hold's limit.
+    assert np.abs(rested.positions - bed.positions).max() < rockfrag.bed.DEPOSIT_DEFAULTS["hold_displacement"] * 0.2
     assert len(list(cache.glob("bed-*.npz"))) == 2
     calls = []
     again = rest_bed(bed, cache, progress=calls.append)

@@ -335,8 +335,8 @@ def rest_bed(bed: Bed, cache_dir: str | os.PathLike | None = None,
              progress: Callable[[dict], None] | None = None) -> Bed:
     """``bed`` with its contact history: rebuilt in a fresh world and relaxed by the deposition's
     damping and sleeping until at rest (``rockfrag_core::scenario::rest_bed``), so that every
-    contact grows the tangential spring that holds its rocks in balance; the rocks move by the
-    µm their fresh contacts let them slip. A bed loaded without it (positions only) is out of
+    contact grows the tangential spring that holds its rocks in balance; the rocks move by what
+    their fresh contacts let them slip (at most 0.93 mm on a 1651-rock cell). A bed loaded without it (positions only) is out of
     balance by the friction that held each rock, and an awake rock rings on its fresh contacts
     at ~1 cm/s, which wakes a bed loaded asleep from end to end (docs/scenarios.md, "Beds of the
     study's size"). A bed that has its history is returned as it is. With ``cache_dir`` the

@@ -12,8 +12,9 @@ use crate::scenario::bed::Bed;
 /// Relax `bed` (deposited from `spec`) in a fresh world until at rest and return it with its
 /// contacts' history: the contacts among its rocks, by rock position, and with the box's walls
 /// (floor, −x, +x, −y, +y: the order of `World::add_box`). The stage report is named "rest". The
-/// rocks move by what their fresh contacts let them slip (µm: a rock out of balance by f m g
-/// with no tangential spring moves f m g / K_t before its spring holds it). Same inputs ->
+/// rocks move by what their fresh contacts let them slip before the springs hold them (a rock out
+/// of balance by f m g moves at least f m g / K_t, µm; measured on the 1651-rock 12 d cell: at
+/// most 0.93 mm, under the deposition hold's 1 mm, in 3000 steps). Same inputs ->
 /// bit-identical result on any number of threads.
 pub fn rest_bed(spec: &BedSpec, bed: &Bed, settings: &DepositSettings, progress: Progress) -> Result<(Deposit, Vec<SavedContact>), String> {
     validate_spec(spec)?;
