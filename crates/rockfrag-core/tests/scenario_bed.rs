@@ -89,13 +89,20 @@ fn buried_rocks_are_held_while_the_pile_is_poured_and_freed_before_it_settles() 
 /// A small deposited bed rested with its contact history (`rest_bed`), loaded with it as
 /// `rockfrag.Simulation.add_bed` does and stepped undamped with sleeping off, holds still: its
 /// rocks stay within 0.1 mm and slower than the engine's wake speed (1 cm/s), while the same
-/// bed loaded without its history (as a bed file without it is) moves ten times as fast.
+/// bed loaded without its history (as a bed file without it is) moves ten times as fast. The rest
+/// is bit-identical on 1 and 2 threads.
 #[test]
 fn a_bed_rested_with_its_contact_history_restarts_in_balance() {
     let spec = BedSpec { count: 60, length: 1.0, width: 1.0, ..spec() };
     let settings = DepositSettings::default();
     let deposit = deposit_bed(&spec, &settings, &mut |_| Ok(())).unwrap();
-    let (rested, contacts) = rest_bed(&spec, &deposit.bed, &settings, &mut |_| Ok(())).unwrap();
+    let rest_on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| rest_bed(&spec, &deposit.bed, &settings, &mut |_| Ok(())).unwrap())
+    };
+    let (rested, contacts) = rest_on(1);
+    let (rested_2, contacts_2) = rest_on(2);
+    assert!(rested.bed == rested_2.bed && contacts == contacts_2, "the 2-thread rest differs from the 1-thread rest");
     assert_eq!(rested.stages[0].stage, "rest");
     assert!(contacts.len() > spec.count, "{} contacts", contacts.len());
     let run = |history: bool| {
