@@ -131,6 +131,23 @@ def test_rockfrag_converge_runs_and_analyses_a_tiny_study(tmp_path, capsys):
     assert "holds another study" in capsys.readouterr().err
 
 
+def test_a_study_grows_a_few_repeats_at_a_time(tmp_path, capsys):
+    out = tmp_path / "study"
+    args = ["converge", str(STUDY), "--out", str(out), "--only", "solver.time_step_safety", "--quiet"]
+    assert main(args + ["--repeats", "0"]) == 0
+    runs = pd.read_parquet(out / "solver.time_step_safety" / "runs.parquet")
+    assert set(runs["repeat"]) == {0} and len(runs) == 4      # 2 values x probe and breaking runs
+    values = pd.read_csv(out / "analysis" / "values.csv")
+    assert (values["repeats"] == 1).all() and values["diff_low"].isna().all()   # one pair: no interval
+    assert main(args + ["--repeats", "1-2"]) == 0
+    grown = pd.read_parquet(out / "solver.time_step_safety" / "runs.parquet")
+    assert set(grown["repeat"]) == {0, 1, 2} and len(grown) == 12
+    first = runs.set_index("run_id")["e_cum_final"]
+    assert (grown.set_index("run_id").loc[first.index, "e_cum_final"] == first).all()   # kept, not rerun
+    values = pd.read_csv(out / "analysis" / "values.csv")
+    assert (values["repeats"] == 3).all() and values.loc[~values["is_reference"], "diff_low"].notna().all()
+
+
 def test_rockfrag_check_validates_a_study_file(capsys, tmp_path):
     assert main(["check", str(STUDY)]) == 0
     assert "convergence study of solver.time_step_safety, bed.width (24 runs" in capsys.readouterr().out

@@ -177,11 +177,14 @@ def _varied(table: dict, where: str, base: dict) -> tuple[Varied | None, list[st
 
 
 def run_study(study: ConvergenceStudy, out: str | os.PathLike, *, only: list[str] | None = None,
-              workers: int | None = None, scheduler: str | None = None, progress: bool = True) -> dict:
+              workers: int | None = None, scheduler: str | None = None, progress: bool = True,
+              repeats: list[int] | None = None) -> dict:
     """Run every varied setting's sweep (or those named in ``only``) into ``out``.
 
     Each sweep is restartable like any sweep; the study file is copied to ``out/study.json``
-    and a study directory holding another study is refused. Returns {key: runs DataFrame}.
+    and a study directory holding another study is refused. ``repeats`` runs only these repeats
+    of every value (a study grown a few repeats at a time: the paired differences use the
+    repeats finished at every value). Returns {key: runs DataFrame}.
     """
     from rockfrag.sweeper import SweepError, sweep
 
@@ -204,7 +207,8 @@ def run_study(study: ConvergenceStudy, out: str | os.PathLike, *, only: list[str
         if progress and shared:
             print(f"converge: {shared} run(s) of {v.key} taken from the other settings' identical runs", flush=True)
         try:
-            done[v.key] = sweep(spec, out / v.directory, workers=workers, scheduler=scheduler, progress=progress)
+            done[v.key] = sweep(spec, out / v.directory, workers=workers, scheduler=scheduler, progress=progress,
+                                repeats=repeats)
         except SweepError as err:
             failures.update({f"{v.key}/{k}": m for k, m in err.failures.items()})
     if failures:

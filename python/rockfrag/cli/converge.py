@@ -1,9 +1,10 @@
-"""``rockfrag converge STUDY.toml --out DIR [--only KEY ...] [--workers N] [--analyze-only]``."""
+"""``rockfrag converge STUDY.toml --out DIR [--only KEY ...] [--workers N] [--repeats LIST] [--analyze-only]``."""
 from __future__ import annotations
 
 import sys
 
 from rockfrag.cli.errors import print_problems
+from rockfrag.cli.sweep import point_list
 
 
 def register(subparsers) -> None:
@@ -17,6 +18,9 @@ def register(subparsers) -> None:
     p.add_argument("--only", nargs="+", metavar="KEY", help="run only these varied settings")
     p.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: CPUs)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS")
+    p.add_argument("--repeats", metavar="LIST", type=point_list,
+                   help="run only these repeats of every value, e.g. 0-2 (grow a study a few repeats at "
+                   "a time; the same command with more repeats resumes it)")
     p.add_argument("--analyze-only", action="store_true", help="analyse the finished runs, run nothing")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.set_defaults(func=_converge)
@@ -36,7 +40,7 @@ def _converge(args) -> int:
     if not args.analyze_only:
         try:
             run_study(study, args.out, only=args.only, workers=args.workers, scheduler=args.scheduler,
-                      progress=not args.quiet)
+                      progress=not args.quiet, repeats=args.repeats)
         except SweepError as err:
             failed = err
         except ValueError as err:
