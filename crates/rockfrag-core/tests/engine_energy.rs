@@ -2,6 +2,7 @@
 mod engine_common;
 use engine_common::*;
 use rand::RngExt;
+use rockfrag_core::contact::{ClipNarrowPhase, ContactEnergy};
 use rockfrag_core::dynamics::{BodyDesc, World};
 use rockfrag_core::math::Vec3;
 use rockfrag_core::rng::stream;
@@ -21,12 +22,26 @@ pub fn rocks_in_a_box(w: &mut World, n: usize, material: usize) {
 
 #[test]
 fn elastic_frictionless_rocks_conserve_energy_over_one_second() {
+    // dt = 0.1·√(m/K): the default contact (`Depth`) is not exactly conservative (the contact
+    // point and normal jump between faces), and at the default safety the 1 s drift is 0.9 %.
+    hundred_rocks(ContactEnergy::Depth, 0.1);
+}
+
+/// The overlap-volume contact is the exact gradient of an energy: at the default safety
+/// (0.15) the drift is the integrator's.
+#[test]
+fn elastic_frictionless_rocks_conserve_energy_over_one_second_with_the_volume_energy() {
+    hundred_rocks(ContactEnergy::Volume, rockfrag_core::dynamics::time_step::DEFAULT_SAFETY);
+}
+
+/// 100 rocks in a box, ε = 1, μ = 0, 1 s with the polyhedra's contact `energy` at the time
+/// step `safety`: the worst |ΔE| must stay below 0.5 % of E.
+fn hundred_rocks(energy: ContactEnergy, safety: f64) {
     let mut w = awake_world(Vec3::new(0.0, 0.0, -9.81));
+    w.set_narrow_phase(Box::new(ClipNarrowPhase { energy }));
     let m = w.add_material(material(1.0, 0.0, 1e-3)).unwrap();
     rocks_in_a_box(&mut w, 100, m);
-    // dt = 0.1·√(m/K): polyhedral contacts are not exactly conservative (the contact point and
-    // normal jump between faces), and at the default safety the 1 s drift is 0.9 %.
-    w.set_time_step(rockfrag_core::dynamics::TimeStep::Auto { safety: 0.1 }).unwrap();
+    w.set_time_step(rockfrag_core::dynamics::TimeStep::Auto { safety }).unwrap();
     let e0 = w.energy();
     let steps = (1.0 / w.dt()).ceil() as usize;
     let (mut worst, mut max_contacts) = (0.0f64, 0);
@@ -36,7 +51,7 @@ fn elastic_frictionless_rocks_conserve_energy_over_one_second() {
         max_contacts = max_contacts.max(w.contacts().len());
     }
     let e1 = w.energy();
-    println!("100 rocks, ε = 1, μ = 0, dt = {:.3e} s, {steps} steps, up to {max_contacts} contacts: E0 = {:.4} J, E1 = {:.4} J, worst |ΔE|/E0 = {:.3e} ({e1:?})", w.dt(), e0.total(), e1.total(), worst / e0.total());
+    println!("100 rocks ({energy:?}), ε = 1, μ = 0, dt = {:.3e} s, {steps} steps, up to {max_contacts} contacts: E0 = {:.4} J, E1 = {:.4} J, worst |ΔE|/E0 = {:.3e} ({e1:?})", w.dt(), e0.total(), e1.total(), worst / e0.total());
     assert!(worst / e0.total() < 5e-3);
     assert!(e1.dissipated_normal.abs() < 1e-9 && e1.dissipated_friction == 0.0);
 }

@@ -71,20 +71,22 @@ fn contact_damping_leaves_the_sliding_acceleration() {
 }
 
 /// Down-slope displacement at 0.1 s and 0.3 s and acceleration (as `slide`) of the box on a
-/// fixed 2 × 2 × 0.4 m block instead of the wall (a polyhedron pair, its contact formed by the
-/// smooth energy), started at the static overlap.
-fn slide_on_a_block(theta_deg: f64) -> (f64, f64, f64) {
+/// fixed 2 × 2 × 0.4 m block instead of the wall (a polyhedron pair, its contact formed by
+/// `energy`), started at the static overlap, or `drop` (m) above the block if positive.
+fn slide_on_a_block(theta_deg: f64, energy: ContactEnergy, drop: f64) -> (f64, f64, f64) {
     let theta = theta_deg.to_radians();
     let mut w = awake_world(Vec3::new(G * theta.sin(), 0.0, -G * theta.cos()));
-    w.set_narrow_phase(Box::new(ClipNarrowPhase { energy: ContactEnergy::Smooth }));
+    w.set_narrow_phase(Box::new(ClipNarrowPhase { energy }));
     let m = w.add_material(material(0.38, MU, 0.01)).unwrap();
     w.add_body(BodyDesc { fixed: true, orientation: Rot3::IDENTITY, ..body(cuboid(2.0, 2.0, 0.4), m, Vec3::new(0.0, 0.0, -0.2), Vec3::ZERO) }).unwrap();
     // Series springs of the box (size 0.394 m) and the block (1.451 m): K = f_s E L each.
     let size = |v: f64| (6.0 * v / std::f64::consts::PI).cbrt();
     let (k_box, k_block) = (0.01 * 52e9 * size(0.032), 0.01 * 52e9 * size(1.6));
     let k = 1.0 / (1.0 / k_box + 1.0 / k_block);
-    // Four equally deep vertices: h = 4^(1/8) d and F = K h 4^(1/8) = √2 K d.
-    let overlap = 2930.0 * 0.032 * G * theta.cos() / (k * 2f64.sqrt());
+    // Smooth: four equally deep vertices, h = 4^(1/8) d and F = K h 4^(1/8) = √2 K d.
+    // Volume: the overlap's thickness is d, F = K d.
+    let stiffer = if energy == ContactEnergy::Smooth { 2f64.sqrt() } else { 1.0 };
+    let overlap = if drop > 0.0 { -drop } else { 2930.0 * 0.032 * G * theta.cos() / (k * stiffer) };
     w.add_body(body(cuboid(0.4, 0.4, 0.2), m, Vec3::new(0.0, 0.0, 0.1 - overlap), Vec3::ZERO)).unwrap();
     measure(&mut w, 1)
 }
@@ -96,9 +98,29 @@ fn slide_on_a_block(theta_deg: f64) -> (f64, f64, f64) {
 fn a_box_on_a_block_sticks_below_and_slides_above_atan_mu_with_the_smooth_energy() {
     let critical = MU.atan().to_degrees();
     for theta in [critical - 1.0, critical + 1.0, 40.0] {
-        let (x1, x2, a) = slide_on_a_block(theta);
+        let (x1, x2, a) = slide_on_a_block(theta, ContactEnergy::Smooth, 0.0);
         let expected = G * (theta.to_radians().sin() - MU * theta.to_radians().cos());
         println!("on a block, θ = {theta:.2}°: displacement at 0.1 s {x1:.3e} m, at 0.3 s {x2:.3e} m, a = {a:.4} m/s², g(sin θ − μ cos θ) = {expected:.4}");
+        if theta < critical {
+            assert!((x2 - x1).abs() < 1e-5, "must stick at {theta}°: moved {} m between 0.1 and 0.3 s", x2 - x1);
+        } else {
+            assert!(x2 > 1e-3, "must slide at {theta}°");
+            assert!((a / expected - 1.0).abs() < 0.02, "at {theta}°: a = {a} vs {expected}");
+        }
+    }
+}
+
+/// The overlap-volume energy on the same pair, after a drop of 1 µm onto the block (4 mm/s):
+/// it sticks on a slope of 10° and of atan μ − 1° and slides above atan μ at g (sin θ − μ cos θ).
+/// (Started at the static overlap instead, it creeps at atan μ − 1°: 6e-4 m in 0.1–0.3 s,
+/// slowing to 2e-4 m/s at 1 s; bench/RESULTS.md.)
+#[test]
+fn a_box_dropped_on_a_block_sticks_below_and_slides_above_atan_mu_with_the_volume_energy() {
+    let critical = MU.atan().to_degrees();
+    for theta in [10.0, critical - 1.0, critical + 1.0, 40.0] {
+        let (x1, x2, a) = slide_on_a_block(theta, ContactEnergy::Volume, 1e-6);
+        let expected = G * (theta.to_radians().sin() - MU * theta.to_radians().cos());
+        println!("on a block, dropped 1 µm (Volume), θ = {theta:.2}°: displacement at 0.1 s {x1:.3e} m, at 0.3 s {x2:.3e} m, a = {a:.4} m/s², g(sin θ − μ cos θ) = {expected:.4}");
         if theta < critical {
             assert!((x2 - x1).abs() < 1e-5, "must stick at {theta}°: moved {} m between 0.1 and 0.3 s", x2 - x1);
         } else {

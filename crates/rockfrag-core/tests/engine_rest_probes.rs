@@ -4,9 +4,11 @@
 //! the total energy (kinetic, potential, elastic and the dissipated books) must change by at
 //! most 1e-5 of m·g·d (m the moving mass, d = 0.2 m the rocks' size). μ = 0.59, ε = 0.38.
 //! Each probe runs with the polyhedra's contact energies it holds with (`ContactEnergy`):
-//! `Smooth` holds every probe here, `Depth` all but the rock on a rock (issue #13,
-//! bench/RESULTS.md; two rocks leaning 5 mm apart instead of 1 cm creep with both). A rocking
-//! rock (ε = 1, μ = 0) must keep its energy over 1e5 steps.
+//! `Smooth` holds every probe here, `Depth` all but the rock on a rock, `Volume` the edge and
+//! the face on a face (issue #13, bench/RESULTS.md: with `Volume` the rock on a rock and the
+//! leaning rocks keep rolling or twisting, or fall apart; two rocks leaning 5 mm apart
+//! instead of 1 cm creep with every energy). A rocking rock (ε = 1, μ = 0) must keep its
+//! energy over 1e5 steps.
 mod engine_common;
 use engine_common::*;
 use rockfrag_core::contact::{ClipNarrowPhase, ContactEnergy, Contactee};
@@ -137,18 +139,17 @@ fn two_rocks_leaning_on_each_other_hold_still() {
 
 #[test]
 fn an_edge_lying_on_a_face_holds_still() {
-    for energy in [ContactEnergy::Depth, ContactEnergy::Smooth] {
+    for energy in [ContactEnergy::Depth, ContactEnergy::Smooth, ContactEnergy::Volume] {
         probe("edge on a face", edge_on_a_face, 2, energy);
     }
 }
 
 #[test]
 fn a_face_on_a_face_holds_still() {
-    for energy in [ContactEnergy::Depth, ContactEnergy::Smooth] {
+    for energy in [ContactEnergy::Depth, ContactEnergy::Smooth, ContactEnergy::Volume] {
         probe("face on a face", face_on_a_face, 1, energy);
     }
 }
-
 
 /// Energy of a rocking rock over 1e5 undamped steps, in m·g·d: the worst excursion |E − E₀|
 /// (bounded oscillation of the integrator included) and the drift, the mean of E over the last
@@ -194,17 +195,19 @@ fn rocking(seed: u64, energy: ContactEnergy, on_a_wall: bool) -> Rocking {
     r
 }
 
-/// The drift must stay within 1e-6 m g d with the smooth energy; the depth's (up to 2.6e-5)
-/// and the wall's (the power-consistent control, up to 2.8e-6) are printed.
+/// The drift must stay within 1e-6 m g d with the smooth and the volume energies; the
+/// depth's (up to 2.6e-5) and the wall's (the power-consistent control, up to 2.8e-6) are
+/// printed.
 #[test]
-fn a_rocking_rock_keeps_its_energy_with_the_smooth_energy() {
-    let mut worst = [0.0f64; 3];
+fn a_rocking_rock_keeps_its_energy_with_the_smooth_and_volume_energies() {
+    let mut worst = [0.0f64; 4];
     for seed in 1..=3 {
-        let runs = [rocking(seed, ContactEnergy::Smooth, true), rocking(seed, ContactEnergy::Depth, false), rocking(seed, ContactEnergy::Smooth, false)];
+        let runs = [rocking(seed, ContactEnergy::Smooth, true), rocking(seed, ContactEnergy::Depth, false), rocking(seed, ContactEnergy::Smooth, false), rocking(seed, ContactEnergy::Volume, false)];
         for (w, r) in worst.iter_mut().zip(&runs) {
             *w = w.max(r.drift.abs());
         }
     }
-    println!("worst drift of m g d: wall {:.2e}, Depth {:.2e}, Smooth {:.2e}", worst[0], worst[1], worst[2]);
+    println!("worst drift of m g d: wall {:.2e}, Depth {:.2e}, Smooth {:.2e}, Volume {:.2e}", worst[0], worst[1], worst[2], worst[3]);
     assert!(worst[2] <= 1e-6, "smooth energy: worst drift {:.2e} of m g d", worst[2]);
+    assert!(worst[3] <= 1e-6, "volume energy: worst drift {:.2e} of m g d", worst[3]);
 }

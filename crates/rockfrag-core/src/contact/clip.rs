@@ -43,6 +43,19 @@ impl Polygon {
 
     /// Keep the part with `normal · x ≤ offset`; false if the result would overflow.
     pub fn clip(&mut self, normal: Vec3, offset: f64) -> bool {
+        // A plane that cuts nothing or everything: no copy (the same points as the loop).
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in self.points() {
+            let d = normal.dot(*p) - offset;
+            (lo, hi) = (lo.min(d), hi.max(d));
+        }
+        if hi <= 0.0 {
+            return true;
+        }
+        if lo > 0.0 {
+            self.len = 0;
+            return true;
+        }
         let [first, second] = &mut self.buffers;
         let (pts, out) = if self.current == 0 { (&first[..self.len], second) } else { (&second[..self.len], first) };
         let mut len = 0;

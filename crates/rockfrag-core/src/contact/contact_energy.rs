@@ -36,8 +36,28 @@
 //!   restitution and loading work are the same functions of the overlap.
 //!
 //! With no clipped point (edge crossing edge) both use the facet's depth at its witness point.
-use super::contact_geometry::ContactGeometry;
+//!
+//! - `Volume`: the overlap is δ, the thickness of the intersection Ω = A ∩ B
+//!   ([`super::overlap_volume`]: δ² = 12 / (V tr J⁻¹), V its volume, J its second moment about
+//!   its centroid c), the energy the law's U(δ) and the force its exact gradient: F(δ) |G|
+//!   along −G/|G| at c, and the couple F(δ) H (G = ∇δ for B's velocity, H for its rotation
+//!   beyond G's lever arm). A face pressed flat on a face has δ = its depth (to O(d²/w²)), so
+//!   it rests and rebounds as `Depth`; an edge or a vertex pressed in by d has δ = κ d,
+//!   κ < 1 set by its angles, linear too. Continuous with its gradient through every change of
+//!   the touching features (face, edge, vertex, deep overlaps), independent of the facet
+//!   (which only culls the clipping), and conservative: resting and rocking contacts neither
+//!   gain nor lose energy beyond the integrator's round-off. Restitution and the loading work
+//!   ∫ F dδ, which is the work done on the bodies, are those of the law. The energy of a
+//!   function of the contact's geometry, here of the intersection's moments, is the
+//!   energy-conserving framework of Feng (2021, "An energy-conserving contact theory for
+//!   discrete element modelling of arbitrarily shaped particles: basic framework and general
+//!   contact model", Comput. Methods Appl. Mech. Engrg. 373); a function of the volume alone,
+//!   δ = V / A_ref, was measured and dropped: a vertex (V ∝ d³) pushes with F ∝ d⁵ and sinks
+//!   millimetres into a face (bench/RESULTS.md, issue #13).
+use super::contact_geometry::{ContactGeometry, Placed};
 use super::contact_point::Clipped;
+use super::overlap_volume::overlap;
+use crate::math::{Mat3, Vec3};
 
 /// Largest ratio of the smooth overlap h to the depth δ (`Smooth`): √2, 16 points equally deep,
 /// so that the contact is at most SMOOTH_CAP² = 2 times stiffer than K, the time step's bound
@@ -60,6 +80,10 @@ pub enum ContactEnergy {
     /// facet's axis, else δ at the witness point (module doc): rests and rocks without pumping
     /// energy while the contact keeps its faces; its energy jumps when the faces change.
     Smooth,
+    /// δ, the thickness of the intersection of the two bodies, pushed as the exact gradient of
+    /// U(δ) at the intersection's centroid with its couple (module doc): conservative through
+    /// every change of the touching features.
+    Volume,
 }
 
 impl ContactEnergy {
@@ -73,12 +97,25 @@ impl ContactEnergy {
                 if h < depth.overlap || c.normal.dot(depth.normal) < SMOOTH_TILT.cos() {
                     depth
                 } else if h <= SMOOTH_CAP * depth.overlap {
-                    ContactGeometry { normal: c.normal, overlap: h, point: c.point, force_factor: c.smooth.force_factor() }
+                    ContactGeometry { normal: c.normal, overlap: h, point: c.point, force_factor: c.smooth.force_factor(), couple: Vec3::ZERO }
                 } else {
                     ContactGeometry { overlap: SMOOTH_CAP * depth.overlap, force_factor: SMOOTH_CAP, ..depth }
                 }
             }
-            (_, None) => depth,
+            (_, None) | (ContactEnergy::Volume, _) => depth,
         }
     }
+}
+
+/// The `Volume` contact of a and b (module doc), culled along the unit `axis` and its moments
+/// taken near `near` (world frame, the facet's axis from a towards b and its witness point; any
+/// give the same contact to round-off); `None` if they do not overlap.
+pub fn volume_contact(a: Placed, b: Placed, axis: Vec3, near: Vec3) -> Option<ContactGeometry> {
+    let to_a = a.orientation.inverse();
+    let o = overlap(a.shape, b.shape, Mat3::from_quat(to_a * b.orientation), to_a * (b.position - a.position), to_a * axis, to_a * (near - a.position))?;
+    let push = o.gradient.length();
+    if !(push > 0.0) {
+        return None;
+    }
+    Some(ContactGeometry { normal: a.orientation * (-o.gradient / push), overlap: o.thickness, point: a.to_world(o.centroid), force_factor: push, couple: a.orientation * (-o.couple / push) })
 }

@@ -17,6 +17,11 @@ pub struct ContactGeometry {
     /// phase makes the contact power-consistent: Σ ∂δ/∂d_k of a smooth maximum, see
     /// [`super::smooth_max`]).
     pub force_factor: f64,
+    /// A couple on b per newton of normal force (m; a receives its opposite), beyond the
+    /// lever arm of the force at `point`: zero except for the overlap-volume contact, whose
+    /// exact gradient is a force at the overlap's centroid and a couple
+    /// ([`super::overlap_volume`]).
+    pub couple: Vec3,
 }
 
 /// A shape at its world pose.

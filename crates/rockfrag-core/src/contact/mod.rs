@@ -27,6 +27,7 @@ pub mod kept_facet;
 pub mod kept_scans;
 pub mod narrow_phase;
 pub mod normal_law;
+pub mod overlap_volume;
 pub mod pair_cache;
 pub mod pair_law;
 pub mod plane_contact;

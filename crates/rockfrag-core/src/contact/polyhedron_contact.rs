@@ -26,7 +26,7 @@
 //!
 //! The reference face is chosen by alignment, not by argument order, so swapping a and b gives
 //! the same overlap and point and the opposite normal.
-use super::contact_energy::ContactEnergy;
+use super::contact_energy::{volume_contact, ContactEnergy};
 use super::contact_geometry::{ContactGeometry, Placed};
 use super::contact_point::clipped_centre;
 use super::facet::{Facet, Feature, PairFrame};
@@ -93,7 +93,10 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache, energy: C
                 _ => {
                     let witness_mid = pose_a * ((p1 + p2) * 0.5);
                     cache.touching = true;
-                    let depth = ContactGeometry { normal, overlap, point: witness_mid, force_factor: 1.0 };
+                    if energy == ContactEnergy::Volume {
+                        return volume_contact(a, b, normal, witness_mid);
+                    }
+                    let depth = ContactGeometry { normal, overlap, point: witness_mid, force_factor: 1.0, couple: Vec3::ZERO };
                     Some(energy.contact(clipped_centre(a, b, normal, None, &mut cache.aligned, &mut cache.faces), depth))
                 }
             }
@@ -136,7 +139,11 @@ fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: Op
         _ => None,
     };
     // Stages 5 and 6: the contact point, the overlap and the force.
-    let depth = ContactGeometry { normal, overlap: facet.overlap, point: a.to_world(cache.kept.witness_mid(frame, &facet)), force_factor: 1.0 };
+    let witness_mid = a.to_world(cache.kept.witness_mid(frame, &facet));
+    if energy == ContactEnergy::Volume {
+        return volume_contact(a, b, normal, witness_mid);
+    }
+    let depth = ContactGeometry { normal, overlap: facet.overlap, point: witness_mid, force_factor: 1.0, couple: Vec3::ZERO };
     Some(energy.contact(clipped_centre(a, b, normal, face, &mut cache.aligned, &mut cache.faces), depth))
 }
 
@@ -196,6 +203,28 @@ mod tests {
             assert!((g.point - Vec3::new(0.1, 0.2, 0.5 - 1e-3)).length() < 1e-9, "{energy:?}: {g:?}");
             let (g, _) = both_ways(a, vertex, energy);
             assert!((g.overlap - 1e-3).abs() < 1e-9 && (g.force_factor - 1.0).abs() < 1e-12 && (g.point - Vec3::new(-0.3, 0.0, 0.5 - 5e-4)).length() < 1e-9, "{energy:?}: {g:?}");
+        }
+    }
+
+    #[test]
+    fn the_volume_contact_is_the_same_both_ways_and_as_deep_as_its_overlap_is_thick() {
+        // Face, edge and vertex of a cube pressed into a block (as above): δ = the thickness of
+        // the intersection (d, d/√2, d √0.3 for these right angles, `overlap_volume`), the
+        // force factor its rate dδ/dd, no couple; the same with the bodies swapped.
+        let big = ContactShape::new(&cuboid(2.0, 2.0, 1.0)).unwrap();
+        let cube = ContactShape::new(&cuboid(0.5, 0.5, 0.5)).unwrap();
+        let a = placed(&big, Vec3::ZERO, Rot3::IDENTITY);
+        let (h2, h3) = (0.25 * 2f64.sqrt(), 0.25 * 3f64.sqrt());
+        let q = Rot3::from_rotation_arc(Vec3::new(1.0, 1.0, 1.0).normalize(), -Vec3::Z);
+        let cases = [
+            (placed(&cube, Vec3::new(0.3, -0.4, 0.75 - 1e-3), Rot3::from_rotation_z(0.3)), 1e-3, 1.0),
+            (placed(&cube, Vec3::new(0.1, 0.2, 0.5 + h2 - 2e-3), Rot3::from_rotation_x(FRAC_PI_4)), 2e-3, 0.5f64.sqrt()),
+            (placed(&cube, Vec3::new(-0.3, 0.0, 0.5 + h3 - 1e-3), q), 1e-3, 0.3f64.sqrt()),
+        ];
+        for (b, depth, kappa) in cases {
+            let (g, _) = both_ways(a, b, ContactEnergy::Volume);
+            assert!((g.overlap / (kappa * depth) - 1.0).abs() < 2e-4 && (g.force_factor / kappa - 1.0).abs() < 2e-4, "{g:?}");
+            assert!((g.normal - Vec3::Z).length() < 1e-9 && g.couple.length() < 1e-9, "{g:?}");
         }
     }
 

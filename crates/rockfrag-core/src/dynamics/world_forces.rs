@@ -124,9 +124,9 @@ fn apply_laws(cx: &LawContext, p: &mut PairState) {
     let damping = contact_damping(cx, p, &law, normal_force, g.normal, relative);
     p.dissipated_damping = -damping.dot(relative) * cx.dt;
     p.force_a = -g.normal * normal_force + tangential.force + damping;
-    p.torque_a = (g.point - b.positions[ia]).cross(p.force_a);
+    p.torque_a = (g.point - b.positions[ia]).cross(p.force_a) - g.couple * normal_force;
     p.torque_b = match p.b {
-        Contactee::Body(_) => (g.point - b.positions[ib]).cross(-p.force_a),
+        Contactee::Body(_) => (g.point - b.positions[ib]).cross(-p.force_a) + g.couple * normal_force,
         Contactee::Wall(_) => Vec3::ZERO,
     };
 }

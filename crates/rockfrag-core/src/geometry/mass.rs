@@ -22,8 +22,15 @@ pub(crate) struct MassProperties {
 }
 
 /// Outer product a bᵀ.
-fn outer(a: Vec3, b: Vec3) -> Mat3 {
+pub(crate) fn outer(a: Vec3, b: Vec3) -> Mat3 {
     Mat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+/// Signed volume V, ∫ x dV and ∫ x xᵀ dV of the tetrahedron (0, a, b, c) (module doc).
+pub(crate) fn tetrahedron_moments(a: Vec3, b: Vec3, c: Vec3) -> (f64, Vec3, Mat3) {
+    let v = a.dot(b.cross(c)) / 6.0;
+    let s = a + b + c;
+    (v, s * (v / 4.0), (outer(a, a) + outer(b, b) + outer(c, c) + outer(s, s)) * (v / 20.0))
 }
 
 /// Mass properties of the closed mesh (`vertices`, outward CCW `faces`).
@@ -39,13 +46,11 @@ pub(crate) fn mass_properties(vertices: &[Vec3], faces: &[Vec<u32>]) -> MassProp
         for k in 1..face.len().saturating_sub(1) {
             let b = vertices[face[k] as usize] - r;
             let c = vertices[face[k + 1] as usize] - r;
-            let bc = b.cross(c);
             face_area += (b - a).cross(c - a);
-            let v = a.dot(bc) / 6.0; // tetrahedron (r, a, b, c)
-            let s = a + b + c;
+            let (v, f, s) = tetrahedron_moments(a, b, c); // tetrahedron (r, a, b, c)
             volume += v;
-            first += s * (v / 4.0);
-            second += (outer(a, a) + outer(b, b) + outer(c, c) + outer(s, s)) * (v / 20.0);
+            first += f;
+            second += s;
         }
         area += 0.5 * face_area.length();
     }

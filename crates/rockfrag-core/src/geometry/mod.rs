@@ -5,7 +5,7 @@ mod clip;
 mod error;
 mod hull;
 mod laguerre;
-mod mass;
+pub(crate) mod mass;
 mod polyhedron;
 mod rock;
 mod simplify;
