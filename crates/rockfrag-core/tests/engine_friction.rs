@@ -40,21 +40,28 @@ fn measure(w: &mut World, i: usize) -> (f64, f64, f64) {
     (x1, x2, (v2 - v1) / (t2 - t1))
 }
 
+/// Run `slide_at` at each θ (degrees) of `thetas`: below atan μ the box must not move between
+/// 0.1 and 0.3 s (after the start-up transient of the tangential spring, from zero to
+/// m g sin θ), above it slide at g (sin θ − μ cos θ) within 2 %.
+fn onset(label: &str, thetas: &[f64], slide_at: impl Fn(f64) -> (f64, f64, f64)) {
+    let critical = MU.atan().to_degrees();
+    for &theta in thetas {
+        let (x1, x2, a) = slide_at(theta);
+        let expected = G * (theta.to_radians().sin() - MU * theta.to_radians().cos());
+        println!("{label}, θ = {theta:.2}° (atan μ = {critical:.2}°): displacement at 0.1 s {x1:.3e} m, at 0.3 s {x2:.3e} m, a = {a:.4} m/s², g(sin θ − μ cos θ) = {expected:.4}");
+        if theta < critical {
+            assert!((x2 - x1).abs() < 1e-5, "{label}: must stick at {theta}°: moved {} m between 0.1 and 0.3 s", x2 - x1);
+        } else {
+            assert!(x2 > 1e-3, "{label}: must slide at {theta}°");
+            assert!((a / expected - 1.0).abs() < 0.02, "{label} at {theta}°: a = {a} vs {expected}");
+        }
+    }
+}
+
 #[test]
 fn sticks_below_and_slides_above_atan_mu() {
     let critical = MU.atan().to_degrees();
-    for theta in [critical - 1.0, critical + 1.0, 40.0, 50.0] {
-        let (x1, x2, a) = slide(theta, 0.0);
-        let expected = G * (theta.to_radians().sin() - MU * theta.to_radians().cos());
-        println!("θ = {theta:.2}° (atan μ = {critical:.2}°): displacement at 0.1 s {x1:.3e} m, at 0.3 s {x2:.3e} m, a = {a:.4} m/s², g(sin θ − μ cos θ) = {expected:.4}");
-        if theta < critical {
-            // After the start-up transient of the tangential spring (from zero to m g sin θ) it must not move.
-            assert!((x2 - x1).abs() < 1e-5, "must stick at {theta}°: moved {} m between 0.1 and 0.3 s", x2 - x1);
-        } else {
-            assert!(x2 > 1e-3, "must slide at {theta}°");
-            assert!((a / expected - 1.0).abs() < 0.02, "a = {a} vs {expected}");
-        }
-    }
+    onset("on the wall", &[critical - 1.0, critical + 1.0, 40.0, 50.0], |theta| slide(theta, 0.0));
 }
 
 
@@ -97,17 +104,7 @@ fn slide_on_a_block(theta_deg: f64, energy: ContactEnergy, drop: f64) -> (f64, f
 #[test]
 fn a_box_on_a_block_sticks_below_and_slides_above_atan_mu_with_the_smooth_energy() {
     let critical = MU.atan().to_degrees();
-    for theta in [critical - 1.0, critical + 1.0, 40.0] {
-        let (x1, x2, a) = slide_on_a_block(theta, ContactEnergy::Smooth, 0.0);
-        let expected = G * (theta.to_radians().sin() - MU * theta.to_radians().cos());
-        println!("on a block, θ = {theta:.2}°: displacement at 0.1 s {x1:.3e} m, at 0.3 s {x2:.3e} m, a = {a:.4} m/s², g(sin θ − μ cos θ) = {expected:.4}");
-        if theta < critical {
-            assert!((x2 - x1).abs() < 1e-5, "must stick at {theta}°: moved {} m between 0.1 and 0.3 s", x2 - x1);
-        } else {
-            assert!(x2 > 1e-3, "must slide at {theta}°");
-            assert!((a / expected - 1.0).abs() < 0.02, "at {theta}°: a = {a} vs {expected}");
-        }
-    }
+    onset("on a block (Smooth)", &[critical - 1.0, critical + 1.0, 40.0], |theta| slide_on_a_block(theta, ContactEnergy::Smooth, 0.0));
 }
 
 /// The overlap-volume energy on the same pair, after a drop of 1 µm onto the block (4 mm/s):
@@ -117,15 +114,5 @@ fn a_box_on_a_block_sticks_below_and_slides_above_atan_mu_with_the_smooth_energy
 #[test]
 fn a_box_dropped_on_a_block_sticks_below_and_slides_above_atan_mu_with_the_volume_energy() {
     let critical = MU.atan().to_degrees();
-    for theta in [10.0, critical - 1.0, critical + 1.0, 40.0] {
-        let (x1, x2, a) = slide_on_a_block(theta, ContactEnergy::Volume, 1e-6);
-        let expected = G * (theta.to_radians().sin() - MU * theta.to_radians().cos());
-        println!("on a block, dropped 1 µm (Volume), θ = {theta:.2}°: displacement at 0.1 s {x1:.3e} m, at 0.3 s {x2:.3e} m, a = {a:.4} m/s², g(sin θ − μ cos θ) = {expected:.4}");
-        if theta < critical {
-            assert!((x2 - x1).abs() < 1e-5, "must stick at {theta}°: moved {} m between 0.1 and 0.3 s", x2 - x1);
-        } else {
-            assert!(x2 > 1e-3, "must slide at {theta}°");
-            assert!((a / expected - 1.0).abs() < 0.02, "at {theta}°: a = {a} vs {expected}");
-        }
-    }
+    onset("on a block, dropped 1 µm (Volume)", &[10.0, critical - 1.0, critical + 1.0, 40.0], |theta| slide_on_a_block(theta, ContactEnergy::Volume, 1e-6));
 }

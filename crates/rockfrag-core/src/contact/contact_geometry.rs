@@ -20,7 +20,7 @@ pub struct ContactGeometry {
     /// A couple on b per newton of normal force (m; a receives its opposite), beyond the
     /// lever arm of the force at `point`: zero except for the overlap-volume contact, whose
     /// exact gradient is a force at the overlap's centroid and a couple
-    /// ([`super::overlap_volume`]).
+    /// (`overlap_volume`).
     pub couple: Vec3,
 }
 

@@ -7,7 +7,8 @@
 //!   `clip`;
 //! - the facets of a polyhedron pair and their stages: `facet`, `facet_rates`,
 //!   `feature_walk`, `kept_facet`, `separating_axis`, `gjk_epa`;
-//! - the contact point and the overlap handed to the laws: `contact_point`, `contact_energy`;
+//! - the contact point and the overlap handed to the laws: `contact_point`, `overlap_volume`,
+//!   `contact_energy`;
 //! - a pair's cache and the dispatchers: `pair_cache`, `polyhedron_contact`, `plane_contact`,
 //!   `narrow_phase`;
 //! - candidate pairs and their state: `broad_phase`, `history`;

@@ -1,6 +1,6 @@
 //! The intersection Ω = A ∩ B of two convex polyhedra and its thickness δ, a smooth function
 //! of the bodies' relative pose, with the exact gradient of δ (spec §3, "the intersection
-//! volume"). The overlap-volume contact ([`super::contact_energy`]) takes U(δ) as the
+//! volume"). The overlap-volume contact (`contact_energy`, the stage above) takes U(δ) as the
 //! contact's energy and −U'(δ) ∇δ as its wrench.
 //!
 //! ```text
@@ -27,7 +27,7 @@
 //!
 //! How: every face of Ω is a face of one body clipped by the other body's half-spaces
 //! (Sutherland–Hodgman, [`super::clip::Polygon`], on the stack), so the moments come from face
-//! polygons alone (signed tetrahedra, [`crate::geometry::mass`]), and φ is integrated over B's
+//! polygons alone (signed tetrahedra, `geometry::mass`), and φ is integrated over B's
 //! clipped faces by the degree-3 triangle rule (exact for the cubic φ·x). Cull: for any unit
 //! axis n, Ω lies in the slab lo ≤ n·x ≤ hi, hi = max over A's vertices of n·x, lo = min over
 //! B's; each face is first clipped by the slab plane of the other body, and only by the other
