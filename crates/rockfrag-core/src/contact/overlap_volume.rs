@@ -62,8 +62,14 @@ const KEPT_FACES: usize = 64;
 const MIN_SLAB: f64 = 1e-10;
 
 /// Largest angle between the cull axis and the thin direction of Ω (rad) for its moments to be
-/// taken in the axis's frame.
+/// taken in the axis's frame whatever Ω's shape.
 const ALIGNMENT: f64 = 1e-3;
+
+/// Beyond ALIGNMENT, Ω's moments are taken again along its thin direction only when its mean
+/// thickness V / |S_B| is less than this of its depth along the axis (a slab of thickness d
+/// tilted by θ against the axis over a width w: d / (d + w θ); the round-off of J grows as
+/// (w θ / d)²). A vertex or edge pressed in is about 1/3 to 1/2 as thick as deep.
+const FILL: f64 = 1e-3;
 
 /// The culling box is widened by this times the bodies' bounding radii.
 const REGION_TOL: f64 = 1e-10;
@@ -273,9 +279,9 @@ fn each_face(clipped: &Side, faces: Option<&[u16]>, region: &Aabb, by: &Side, by
 /// `axis` (A's frame, from A towards B), its moments taken about `near`'s projection on the
 /// middle of the slab (a point near Ω, such as the facet's witness point, keeps the round-off
 /// of the tetrahedra small); `None` if Ω has no volume. If B's faces of Ω turn out to face
-/// more than ALIGNMENT away from the axis (a thin Ω across it, as fragments born face to face
-/// under an edge–edge facet), Ω is taken again along their area vector, its thin direction,
-/// so that J's small eigenvalue is not lost to round-off.
+/// more than ALIGNMENT away from the axis and Ω is thin across its box (as fragments born face
+/// to face under an edge–edge facet), Ω is taken again along their area vector, its thin
+/// direction, so that J's small eigenvalue is not lost to round-off.
 pub fn overlap(a: &ContactShape, b: &ContactShape, rotation: Mat3, translation: Vec3, axis: Vec3, near: Vec3) -> Option<Overlap> {
     overlap_along(a, b, rotation, translation, axis, near, true)
 }
@@ -337,7 +343,9 @@ fn overlap_along(a: &ContactShape, b: &ContactShape, rotation: Mat3, translation
     }
     let c = m.first / volume;
     let thin = -area_b.normalize_or_zero();
-    if realign && thin.z < ALIGNMENT.cos() && thin != Vec3::ZERO {
+    // V / |S_B| is Ω's mean thickness; the slab along the axis is its depth in this frame.
+    let slab = region.max.z - region.min.z;
+    if realign && thin.z < ALIGNMENT.cos() && thin != Vec3::ZERO && volume < FILL * area_b.length() * slab {
         return overlap_along(a, b, rotation, translation, frame * thin, origin + frame * c, false);
     }
     let spread = m.second - outer(c, c) * volume;
@@ -413,6 +421,10 @@ mod tests {
             // point taken at a corner of a's face, keep it whole.
             let off = overlap(&a, &b, Mat3::from_quat(Rot3::from_rotation_z(0.3)), t, Vec3::new(1e-15, -1e-15, 0.9999999999999999), Vec3::new(1.0, -1.0, 0.5)).unwrap();
             assert!((off.volume / o.volume - 1.0).abs() < 1e-6 && (off.thickness / o.thickness - 1.0).abs() < 1e-6, "{d}: {off:?}");
+            // A cull axis 40° off the thin direction (as an edge–edge facet of fragments born
+            // face to face): Ω is taken again along its area vector, and is the same.
+            let tilted = overlap(&a, &b, Mat3::from_quat(Rot3::from_rotation_z(0.3)), t, Vec3::new(0.64, 0.0, 0.77).normalize(), Vec3::new(0.3, -0.4, 0.5)).unwrap();
+            assert!((tilted.thickness / o.thickness - 1.0).abs() < 1e-6 && (tilted.gradient - o.gradient).length() < 1e-6, "{d}: {tilted:?}");
         }
     }
 
