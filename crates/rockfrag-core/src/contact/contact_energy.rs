@@ -54,8 +54,8 @@
 //!   contact model", Comput. Methods Appl. Mech. Engrg. 373); a function of the volume alone,
 //!   δ = V / A_ref, was measured and dropped: a vertex (V ∝ d³) pushes with F ∝ d⁵ and sinks
 //!   millimetres into a face (bench/RESULTS.md, issue #13). Measured: 100 rocks (ε = 1, μ = 0)
-//!   drift 0.03 % in 1 s, a breakage on the floor 3e-4, a rocking rock 1e-7 m g d; a box
-//!   dropped 1 µm onto a block sticks up to atan μ − 1°. Not the default: it costs about 7 µs
+//!   drift 0.03 % in 1 s, a rocking rock 1e-7 m g d; a box dropped 1 µm onto a block sticks
+//!   up to atan μ − 1°. Not the default: it costs about 7 µs
 //!   per touching pair (5 times `Depth`'s narrow phase), and a rock resting on one convex
 //!   contact turns slowly about the contact's normal (one Coulomb spring at the centroid does
 //!   not resist twisting).
