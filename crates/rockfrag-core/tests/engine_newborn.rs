@@ -5,7 +5,7 @@
 //! increases).
 mod engine_common;
 use engine_common::{awake_world, body, material, random_rock};
-use rockfrag_core::breakage::BreakageSettings;
+use rockfrag_core::breakage::{BreakageSettings, T10Energy};
 use rockfrag_core::contact::{ClipNarrowPhase, ContactEnergy};
 use rockfrag_core::dynamics::EnergyPartition;
 use rockfrag_core::material::Material;
@@ -76,7 +76,11 @@ fn breakage_on_the_floor(energy: ContactEnergy) {
         b.breakable = true;
         w.add_body(b).unwrap();
         let mut sim = Simulation::new(w);
-        let settings = BreakageSettings { seed, energy_partition: EnergyPartition::Full, min_fragment_fraction: 0.1, ..Default::default() };
+        // At the crossing (not the default event peak) the rock breaks while it is still being
+        // pressed into the floor, so the fragments are born into rock–rock and floor contacts
+        // under load: the case this test is about.
+        let settings = BreakageSettings { seed, energy_partition: EnergyPartition::Full, min_fragment_fraction: 0.1,
+                                          t10_energy: T10Energy::Crossing, ..Default::default() };
         sim.enable_breakage(settings).unwrap();
         let e0 = sim.world.energy();
         let scale = e0.kinetic();
