@@ -118,6 +118,11 @@ def test_paper_grid_is_the_study():
     assert spec.repeats == 20 and spec.fixed["bed.particle_size"] == 0.2
     assert spec.fixed.get("material.preset", "ore") == "ore"
     assert len(spec.runs()) == 600
+    # one 2.4 m (12 d) bed per repeat for every D <= 1 m; D = 2 m falls on 3 x 3 mirror tiles of it
+    beds = {run.swept["block.size"]: (run.scenario["bed.length"], run.scenario["bed.tile"], run.scenario["bed.count"])
+            for run in spec.runs() if run.repeat == 0}
+    assert all(beds[size][:2] == (pytest.approx(2.4), None) for size in (0.1, 0.2, 0.4, 1.0))
+    assert beds[2.0][:2] == (pytest.approx(7.2), [3, 3]) and -(-beds[2.0][2] // 9) == beds[1.0][2]
 
 
 def test_rock_shape_defaults_are_the_geometry_defaults():

@@ -135,6 +135,28 @@ def test_tile_cell_gives_the_tile_counts_and_one_cell_for_every_bed_size(tmp_pat
         scenario("length = 2.0\ntile = [2, 2]\ntile_cell = 1.0")
 
 
+def test_bed_span_derives_the_box_and_rounds_it_to_odd_cells(tmp_path):
+    """bed.span = [a, b]: the derived side is max(a·d, b·D); with bed.tile_cell it is rounded up to
+    an odd number of cells, so every block size of a sweep falls on the same cell."""
+    def side(size: float, text: str) -> tuple[float, list | None]:
+        path = tmp_path / "s.toml"
+        path.write_text(f"[bed]\nlayer_height = 1.0\n{text}\n[block]\nsize = {size}\n")
+        s = load_scenario(path)
+        assert s["bed.width"] == s["bed.length"]
+        return s["bed.length"], s["bed.tile"]
+    assert side(1.0, "") == (pytest.approx(3.0), None)                 # default [10, 3]
+    assert side(0.1, "") == (pytest.approx(2.0), None)
+    assert side(1.0, "span = [12, 2.4]") == (pytest.approx(2.4), None)
+    assert side(0.4, "span = [12, 2.4]") == (pytest.approx(2.4), None)  # 12 d: 2.4 m
+    cell = "span = [12, 2.4]\ntile_cell = 2.4"
+    assert side(0.1, cell) == (pytest.approx(2.4), None)
+    assert side(1.0, cell) == (pytest.approx(2.4), None)               # exactly one cell: no rounding up
+    assert side(2.0, cell) == (pytest.approx(7.2), [3, 3])             # 4.8 m: up to 3 cells, not 1
+    assert side(1.2, "tile_cell = 2.4") == (pytest.approx(7.2), [3, 3])  # 3.6 m: up to 3 cells
+    with pytest.raises(ConfigError, match=r"bed\.span = \[12, 0\]: must be a list of 2 numbers, each > 0"):
+        side(1.0, "span = [12, 0]")
+
+
 def test_a_bed_loaded_asleep_sleeps_until_something_touches_it(beds):
     tiled = beds[0]
     awake = rockfrag.Simulation()

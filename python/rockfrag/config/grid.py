@@ -58,7 +58,8 @@ class SweepSpec:
         seed = values.pop("sweep.seed", BY_NAME["sweep.seed"].default)
         repeats = values.pop("sweep.repeats", BY_NAME["sweep.repeats"].default)
         order = [k.dotted for k in KEYS]
-        swept = {k: values[k] for k in order if isinstance(values.get(k), list)}
+        swept = {k: values[k] for k in order  # a vector key's list is its one value, not a grid
+                 if isinstance(values.get(k), list) and BY_NAME[k].length is None}
         fixed = {k: v for k, v in values.items() if k not in swept}
         spec = cls(fixed, swept, seed, repeats, data, source)
         problems = [p for i, point in enumerate(spec.points())

@@ -155,10 +155,14 @@ KEYS: tuple[Key, ...] = (
     Key("material", "restitution", float, None, "-", "normal coefficient of restitution ε (default: "
         "the preset's, ore 0.38)", UNIT_OPEN_CLOSED, nullable=True),
     Key("bed", "particle_size", float, 0.2, "m", "bed rock size d (volume-equivalent diameter)", POSITIVE),
-    Key("bed", "length", float, None, "m", "box length along x (default: max(10·bed.particle_size, "
-        "3·block.size))", POSITIVE, nullable=True),
+    Key("bed", "length", float, None, "m", "box length along x (default: max(bed.span[0]·bed.particle_size, "
+        "bed.span[1]·block.size), with bed.tile_cell rounded up to an odd number of cells)", POSITIVE,
+        nullable=True),
     Key("bed", "width", float, None, "m", "box width along y (default: as bed.length)", POSITIVE,
         nullable=True),
+    Key("bed", "span", float, [10.0, 3.0], "d, D", "[a, b]: the derived box side max(a·d, b·D) "
+        "(d = bed.particle_size, D = the largest block's size, plus the blocks' spread); a box of "
+        "bed.span[0]·d is shared by every block size below bed.span[0]·d/bed.span[1]", POSITIVE, length=2, sweepable=False, recorded_when_given=True),
     Key("bed", "count", int, None, "-", "number of bed rocks N (default: from bed.layer_height)",
         Range(1, 10**7), nullable=True),
     Key("bed", "layer_height", float, None, "m", "bed thickness that sets N = ceil(0.6·L·W·H / (π d³/6)) "
@@ -170,7 +174,8 @@ KEYS: tuple[Key, ...] = (
         "deposition of the whole bed)", Range(1, 1000), nullable=True, sweepable=False, length=2,
         recorded_when_given=True),
     Key("bed", "tile_cell", float, None, "m", "mirror tiling by cell size: bed.tile = the odd "
-        "numbers nearest to bed.length/tile_cell and bed.width/tile_cell ([1, 1]: one deposition), "
+        "numbers nearest to bed.length/tile_cell and bed.width/tile_cell ([1, 1]: one deposition; "
+        "a side derived from bed.span is first rounded up to an odd number of cells), "
         "so that the cell itself lies under the block; the cell of an n x n bed is then the bed of one cell with the same "
         "seed, so beds of several sizes share their rocks (default: no tiling by size; not with "
         "bed.tile)", POSITIVE,

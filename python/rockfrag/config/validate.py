@@ -169,11 +169,14 @@ def resolve(values: dict) -> dict:
     blocks = resolve_blocks(out, values.get("blocks"))
     reach = max(b["size"] for b in blocks)
     span_x, span_y = (max(b["offset"][i] for b in blocks) - min(b["offset"][i] for b in blocks) for i in (0, 1))
+    in_d, in_block = out["bed.span"]
+    cell = out["bed.tile_cell"]
     if out["bed.length"] is None:
-        out["bed.length"] = max(10.0 * d, span_x + 3.0 * reach)
+        out["bed.length"] = derived_side(max(in_d * d, span_x + in_block * reach), cell)
     if out["bed.width"] is None:
         several = values.get("blocks") is not None
-        out["bed.width"] = max(10.0 * d, span_y + 3.0 * reach) if several else out["bed.length"]
+        out["bed.width"] = (derived_side(max(in_d * d, span_y + in_block * reach), cell) if several
+                            else out["bed.length"])
     if out["bed.count"] is None:
         if out["bed.layer_height"] is None:
             out["bed.layer_height"] = 3.0 * d
@@ -185,6 +188,16 @@ def resolve(values: dict) -> dict:
                 for k in ("bed.length", "bed.width")]
         out["bed.tile"] = None if tile == [1, 1] else tile
     return out
+
+
+def derived_side(side: float, cell: float | None) -> float:
+    """A derived box side: ``side`` itself, or with a tiling cell the smallest odd number of cells
+    that holds it (1e-9 relative slack, so that 12·0.2 m stays one 2.4 m cell): the cell, the bed
+    every block size of a sweep shares, then lies under the block."""
+    if cell is None:
+        return side
+    n = max(1, math.ceil(side / cell * (1.0 - 1e-9)))
+    return (n + 1 - n % 2) * cell
 
 
 def volume_size(volume: float) -> float:
