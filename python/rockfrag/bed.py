@@ -214,7 +214,7 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
                 rock_params: dict | None = None, settings: dict | None = None,
                 cache_dir: str | os.PathLike | None = None,
                 progress: Callable[[dict], None] | None = None,
-                tile: tuple[int, int] | None = None) -> Bed:
+                tile: tuple[int, int] | None = None, contact_energy: str = "depth") -> Bed:
     """Deposit ``count`` rocks of size ``particle_size`` (m) in a ``length`` x ``width`` box.
 
     Parameters
@@ -254,6 +254,11 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
         then relax and hold the whole bed with ``settings``. The bed has ``nx·ny`` times the cell's
         rocks; its ``stages`` are the cell's (``"part": "cell"``) then the tiled bed's
         (``"part": "tiled"``). None (default): one deposition of the whole bed.
+    contact_energy : str
+        The polyhedra's contact energy the bed settles with (``solver.contact_energy``:
+        ``"depth"``, the default, ``"smooth"`` or ``"volume"``; use the one of the impact that
+        follows). It enters the inputs, and so the cache key, only when not ``"depth"``: the
+        beds deposited before it could be chosen keep their keys.
 
     Returns
     -------
@@ -262,7 +267,7 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
     if tile is not None:
         return _tiled_bed(count, particle_size, length, width, material, seed, wall_material=wall_material,
                           gravity=gravity, rock_params=rock_params, settings=settings, cache_dir=cache_dir,
-                          progress=progress, tile=tile)
+                          progress=progress, tile=tile, contact_energy=contact_energy)
     material = material if material is not None else Material.ore()
     if wall_material is None:
         wall_material = Material.steel().replace(stiffness_scale=material.stiffness_scale)
@@ -271,9 +276,11 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
               "wall_material": wall_material.as_dict(), "gravity": float(gravity),
               "rock_params": _resolved("rock_params", ROCK_DEFAULTS, rock_params),
               "settings": _resolved("settings", DEPOSIT_DEFAULTS, settings), "seed": int(seed)}
+    if contact_energy != "depth":
+        inputs["contact_energy"] = str(contact_energy)
     return _cached(inputs, cache_dir, lambda: _core.deposit_bed(
         int(count), float(particle_size), float(length), float(width), material, wall_material, float(gravity),
-        int(seed), inputs["rock_params"], inputs["settings"], progress))
+        int(seed), inputs["rock_params"], inputs["settings"], progress, contact_energy))
 
 
 def _cached(inputs: dict, cache_dir, make: Callable[[], dict], stages: Callable[[list], list] = list) -> Bed:
@@ -311,12 +318,12 @@ def _cached(inputs: dict, cache_dir, make: Callable[[], dict], stages: Callable[
 
 def _tiled_bed(count: int, particle_size: float, length: float, width: float, material: Material | None,
                seed: int, *, wall_material, gravity, rock_params, settings, cache_dir, progress,
-               tile: tuple[int, int]) -> Bed:
+               tile: tuple[int, int], contact_energy: str) -> Bed:
     """:func:`deposit_bed` with ``tile``: the cell deposited (or loaded), mirrored, relaxed, held."""
     nx, ny = _tile_counts(tile)
     cell = deposit_bed(math.ceil(count / (nx * ny)), particle_size, length / nx, width / ny, material, seed,
                        wall_material=wall_material, gravity=gravity, rock_params=rock_params,
-                       settings=settings, cache_dir=cache_dir, progress=progress)
+                       settings=settings, cache_dir=cache_dir, progress=progress, contact_energy=contact_energy)
     inputs = {**cell.inputs, "count": int(count), "length": float(length), "width": float(width),
               "tile": [nx, ny]}
 

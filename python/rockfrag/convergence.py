@@ -15,6 +15,10 @@ plus a ``[converge]`` section::
     unit = "d"                  # `reference` names another; unit "d" (bed.particle_size),
                                 # "D" (block.size) or "" (SI, default)
 
+    [[converge.vary]]
+    key = "solver.contact_energy"   # a key of named choices: its values are names, no unit
+    values = ["depth", "volume"]
+
 Each varied setting is a sweep of its own in ``OUT/<key>/`` (docs/results.md), run by
 :func:`rockfrag.sweep` (restartable), with the setting (and the mode) among its *common* keys:
 the runs of one repeat share their run seed, so every value sees the same block shape,
@@ -56,13 +60,14 @@ _VARY_KEYS = {"key", "values", "unit", "reference"}
 
 @dataclass(frozen=True)
 class Varied:
-    """One varied setting: its key, values (as given and in SI), unit and reference value."""
+    """One varied setting: its key, values (as given and in SI), unit and reference value;
+    the values of a key of named choices (e.g. ``solver.contact_energy``) are its names."""
 
     key: str
-    values: tuple[float, ...]
+    values: tuple
     unit: str
     si_values: tuple
-    reference: float
+    reference: float | str
 
     @property
     def directory(self) -> str:
@@ -145,9 +150,12 @@ def _varied(table: dict, where: str, base: dict) -> tuple[Varied | None, list[st
     key, values, unit = table.get("key"), table.get("values"), table.get("unit", "")
     problems = []
     schema = BY_NAME.get(key) if isinstance(key, str) else None
+    if schema is not None and schema.choices is not None and schema.sweepable:
+        return _varied_choice(table, where, schema)
     if schema is None or not schema.sweepable or schema.kind not in (int, float) or key.startswith("sweep."):
         problems.append(f"{where}.key = {key!r}: must name a numeric scenario key that a sweep may vary "
-                        "(e.g. \"bed.layer_height\", \"solver.stiffness_scale\")")
+                        "(e.g. \"bed.layer_height\", \"solver.stiffness_scale\") or a key of named "
+                        "choices (e.g. \"solver.contact_energy\")")
     if unit not in UNITS:
         problems.append(f"{where}.unit = {unit!r}: must be one of "
                         + ", ".join(repr(u) for u in UNITS) + " (SI, bed rock size d, block size D)")
@@ -176,6 +184,36 @@ def _varied(table: dict, where: str, base: dict) -> tuple[Varied | None, list[st
     return Varied(key, tuple(values), unit, si, float(reference)), []
 
 
+def _varied_choice(table: dict, where: str, schema) -> tuple[Varied | None, list[str]]:
+    """A varied key of named choices: at least two distinct names of ``schema.choices``, no unit;
+    the reference is the last unless ``reference`` names another."""
+    values, problems = table.get("values"), []
+    if "unit" in table:
+        problems.append(f"{where}.unit = {table['unit']!r}: {schema.dotted} is a choice of names, give it "
+                        "without a unit")
+    named = isinstance(values, list) and len(values) >= 2 and all(
+        isinstance(x, str) and x in schema.choices for x in values)
+    if not named or len(set(values)) != len(values):
+        problems.append(f"{where}.values = {values!r}: must be a list of at least two distinct values of "
+                        f"{schema.dotted}, {schema.allowed()}")
+    if problems:
+        return None, problems
+    reference = table.get("reference", values[-1])
+    if reference not in values:
+        return None, [f"{where}.reference = {reference!r}: must be one of the values {values!r}"]
+    return Varied(schema.dotted, tuple(values), "", tuple(values), reference), []
+
+
+def _show(value) -> str:
+    """A varied setting's value in a verdict: a number as %g, a name as it is."""
+    return value if isinstance(value, str) else f"{value:g}"
+
+
+def _at(column: pd.Series, value) -> pd.Series:
+    """Where ``column`` (a varied setting's values in SI) holds ``value``: equal names, close numbers."""
+    return column == value if isinstance(value, str) else pd.Series(np.isclose(column, value), index=column.index)
+
+
 def run_study(study: ConvergenceStudy, out: str | os.PathLike, *, only: list[str] | None = None,
               workers: int | None = None, scheduler: str | None = None, progress: bool = True,
               repeats: list[int] | None = None) -> dict:
@@ -200,7 +238,8 @@ def run_study(study: ConvergenceStudy, out: str | os.PathLike, *, only: list[str
         if only and v.key not in only:
             continue
         if progress:
-            print(f"converge: {v.key} = {list(v.values)} {v.unit or '(SI)'}", flush=True)
+            print(f"converge: {v.key} = {list(v.values)}"
+                  f"{'' if isinstance(v.reference, str) else ' ' + (v.unit or '(SI)')}", flush=True)
         spec = study.sweep_spec(v, out / "beds")
         donors = [out / w.directory for w in study.varied if w is not v] + _previous_directories(out, v)
         shared = share_runs(spec, out / v.directory, donors)
@@ -360,10 +399,10 @@ def verdict(statuses: list[str], values: list, unit: str, tolerance: float) -> s
         else:
             break
     if first == 0:
-        return f"converged from {values[0]:g}{label} on (all values), within {tolerance:g} in P"
+        return f"converged from {_show(values[0])}{label} on (all values), within {tolerance:g} in P"
     if first < len(statuses) and statuses[first] != "reference":
-        return (f"converged from {values[first]:g}{label} on, within {tolerance:g} in P; "
-                f"{values[first - 1]:g}{label} is {statuses[first - 1]}")
+        return (f"converged from {_show(values[first])}{label} on, within {tolerance:g} in P; "
+                f"{_show(values[first - 1])}{label} is {statuses[first - 1]}")
     return (f"not shown converged: no value below the reference is within {tolerance:g} in P "
             f"(next to it: {statuses[first - 1] if first > 0 else 'none'})")
 
@@ -388,7 +427,9 @@ def analyze_convergence(out: str | os.PathLike, study: ConvergenceStudy, confide
             continue
         sweep = read_sweep(directory)
         runs = sweep.runs.copy()
-        runs["value"] = runs[v.key].astype(float) if v.key in runs else float(v.si_values[0])
+        named = isinstance(v.reference, str)
+        runs["value"] = (runs[v.key].astype(str if named else float) if v.key in runs
+                         else v.si_values[0] if named else float(v.si_values[0]))
         runs["breaks"] = breaks(runs)
         frag = run_breakage_table(sweep, read_fragments(sweep, notes), AnalysisSettings(n_bootstrap=0))
         runs = runs.merge(frag[["run_id", "relative_breakage", "cu"]], on="run_id", how="left")
@@ -399,11 +440,11 @@ def analyze_convergence(out: str | os.PathLike, study: ConvergenceStudy, confide
             case = case if isinstance(case, tuple) else (case,)
             case_label = ", ".join(f"{k} = {x:g}" for k, x in zip(cases, case)) or "base"
             probe = g[g["probe"]]
-            ref_probe = probe[np.isclose(probe["value"], ref_si)].set_index("repeat")
-            ref_all = g[np.isclose(g["value"], ref_si)].groupby("repeat")["breaks"].first()
+            ref_probe = probe[_at(probe["value"], ref_si)].set_index("repeat")
+            ref_all = g[_at(g["value"], ref_si)].groupby("repeat")["breaks"].first()
             case_rows = []
             for value, si in zip(v.values, v.si_values):
-                at = g[np.isclose(g["value"], si)]
+                at = g[_at(g["value"], si)]
                 if at.empty:
                     continue
                 pr = at[at["probe"]]
@@ -411,7 +452,7 @@ def analyze_convergence(out: str | os.PathLike, study: ConvergenceStudy, confide
                 n, k = len(at.groupby("repeat")), int(at.groupby("repeat")["breaks"].first().sum())
                 lo, hi = wilson_interval(k, n, confidence)
                 row = {"setting": v.key, "unit": v.unit, "case": case_label, "value": value, "value_si": si,
-                       "is_reference": bool(np.isclose(si, ref_si)), "repeats": n, "broken": k,
+                       "is_reference": bool(si == ref_si if named else np.isclose(si, ref_si)), "repeats": n, "broken": k,
                        "probability": k / n, "wilson_low": float(lo), "wilson_high": float(hi),
                        **probe_estimate(pr["p_run"], confidence),
                        "e_cum_mean": float(pr["e_cum_final"].mean()) if len(pr) else np.nan,
@@ -435,7 +476,7 @@ def analyze_convergence(out: str | os.PathLike, study: ConvergenceStudy, confide
                     r["status"] = "no reference"
                 verdicts.append({"setting": v.key, "case": case_label, "tolerance": study.tolerance,
                                  "reference": v.reference, "unit": v.unit,
-                                 "verdict": f"incomplete: the reference value {v.reference:g}{' ' + v.unit if v.unit else ''} "
+                                 "verdict": f"incomplete: the reference value {_show(v.reference)}{' ' + v.unit if v.unit else ''} "
                                             "has no finished runs yet"})
             elif case_rows:
                 verdicts.append({"setting": v.key, "case": case_label, "tolerance": study.tolerance,
@@ -443,6 +484,8 @@ def analyze_convergence(out: str | os.PathLike, study: ConvergenceStudy, confide
                                  "verdict": verdict([r["status"] for r in case_rows],
                                                     [r["value"] for r in case_rows], v.unit, study.tolerance)})
     values = pd.DataFrame(rows)
+    if not values.empty and values["value"].map(type).nunique() > 1:   # numbers and names: a table of text
+        values[["value", "value_si"]] = values[["value", "value_si"]].astype(str)
     verdict_table = pd.DataFrame(verdicts, columns=["setting", "case", "tolerance", "reference", "unit", "verdict"])
     files: list[Path] = []
     if write and not values.empty:
@@ -472,6 +515,9 @@ def convergence_figure(values: pd.DataFrame, tolerance: float):
 
     fig = Figure(figsize=(10.0, 4.0), layout="constrained")
     left, right = fig.subplots(1, 2)
+    numbers = pd.to_numeric(values["value"], errors="coerce")
+    numeric = bool(numbers.notna().all())
+    values = values.assign(value=numbers if numeric else values["value"].astype(str))
     unit = values["unit"].iloc[0]
     for i, (case, g) in enumerate(values.groupby("case", sort=True)):
         colour = f"C{i}"
@@ -491,7 +537,7 @@ def convergence_figure(values: pd.DataFrame, tolerance: float):
     for ax in (left, right):
         ax.set_xlabel(xlabel)
         ax.grid(True, alpha=0.3)
-        if values["value"].min() > 0 and values["value"].max() / values["value"].min() > 20:
+        if numeric and values["value"].min() > 0 and values["value"].max() / values["value"].min() > 20:
             ax.set_xscale("log")
     left.set_ylabel("breakage probability")
     left.set_ylim(-0.03, 1.03)

@@ -138,7 +138,7 @@ def deposit(scenario: Scenario, cache_dir: str | os.PathLike | None = None, prog
                       scenario["bed.width"], rock_material(scenario), bed_seed(scenario),
                       wall_material=wall_material(scenario), gravity=scenario["drop.gravity"],
                       rock_params=rock_params(scenario, "bed"), cache_dir=cache, progress=progress,
-                      tile=scenario["bed.tile"])
+                      tile=scenario["bed.tile"], contact_energy=scenario["solver.contact_energy"])
     history = scenario["bed.contact_history"]
     if history if history is not None else scenario["bed.start_asleep"]:
         return rest_bed(bed, cache, progress)
@@ -237,7 +237,8 @@ def run(scenario: Scenario, out: str | os.PathLike | None = None, seed: int | No
     start = time.perf_counter()
     bed = deposit(scenario, cache_dir, _deposit_bar() if progress else None)
     sim = Simulation(gravity=(0.0, 0.0, -scenario["drop.gravity"]), dt=scenario["solver.dt"],
-                     time_step_safety=None if scenario["solver.dt"] is not None else scenario["solver.time_step_safety"])
+                     time_step_safety=None if scenario["solver.dt"] is not None else scenario["solver.time_step_safety"],
+                     contact_energy=scenario["solver.contact_energy"])
     rock = rock_material(scenario)
     _add_ground(sim, scenario, bed, rock)
     base = bed.height if bed is not None else None

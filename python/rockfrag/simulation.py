@@ -43,11 +43,15 @@ class Simulation:
         ``None``: automatic from the stiffest contact and the smallest mass.
     time_step_safety : float, optional
         Safety factor c of the automatic step dt = c·sqrt(m_min / K_max) (only without ``dt``).
+    contact_energy : str
+        How two polyhedra's overlap and force are formed (``rockfrag_core::contact::ContactEnergy``):
+        ``"depth"`` (default), ``"smooth"`` or ``"volume"`` (docs/scenarios.md,
+        ``solver.contact_energy``); another name is a ValueError naming the allowed ones.
     """
 
     def __init__(self, gravity=(0.0, 0.0, -9.81), dt: float | None = None, *,
-                 time_step_safety: float | None = None):
-        self._sim = _core.Simulation(tuple(float(g) for g in gravity), dt, time_step_safety)
+                 time_step_safety: float | None = None, contact_energy: str = "depth"):
+        self._sim = _core.Simulation(tuple(float(g) for g in gravity), dt, time_step_safety, contact_energy)
 
     # -- building -----------------------------------------------------------------------
     def add_body(self, shape, material: Material, position, orientation=(1.0, 0.0, 0.0, 0.0),

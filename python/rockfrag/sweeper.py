@@ -70,7 +70,7 @@ def _run_task(run_id: str, given: dict, sweep_dir: str, cache_dir: str) -> str:
 def _bed_key(scenario: Scenario) -> str:
     """What makes two runs' beds the same (the inputs of the deposition)."""
     keys = [k for k in scenario.values if k.startswith(("bed.", "material.")) and k != "bed.cache_dir"]
-    keys += ["solver.stiffness_scale", "drop.gravity"]
+    keys += ["solver.stiffness_scale", "solver.contact_energy", "drop.gravity"]
     from rockfrag.runner import bed_seed
     return json.dumps({**{k: scenario[k] for k in keys}, "bed.seed": bed_seed(scenario)}, sort_keys=True)
 

@@ -47,6 +47,7 @@ fn main() {
         rock: RockParams::default(),
         gravity: 9.81,
         seed,
+        contact_energy: rockfrag_core::contact::ContactEnergy::Depth,
     };
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
     let clock = Instant::now();

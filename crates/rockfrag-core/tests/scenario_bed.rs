@@ -23,6 +23,7 @@ fn spec() -> BedSpec {
         rock: RockParams::default(),
         gravity: 9.81,
         seed: 42,
+        contact_energy: rockfrag_core::contact::ContactEnergy::Depth,
     }
 }
 

@@ -5,6 +5,7 @@ use numpy::PyArray2;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rockfrag_core::contact::ContactEnergy;
 use rockfrag_core::geometry::RockParams;
 use crate::geometry::vec3_rows;
 use crate::simulation::quaternion;
@@ -119,9 +120,15 @@ fn progress_dict<'py>(py: Python<'py>, p: &DepositProgress) -> PyResult<Bound<'p
     Ok(d)
 }
 
+/// The contact energy named `name` (`solver.contact_energy`); ValueError naming the key, the
+/// value and the allowed names otherwise.
+pub fn contact_energy(name: &str) -> PyResult<ContactEnergy> {
+    ContactEnergy::from_name(name).map_err(|e| PyValueError::new_err(format!("solver.contact_energy: {e}")))
+}
+
 /// The bed spec of a deposition from the Python arguments.
 #[allow(clippy::too_many_arguments)]
-fn bed_spec(count: usize, particle_size: f64, length: f64, width: f64, material: &PyMaterial, wall_material: &PyMaterial, gravity: f64, seed: u64, rock_params: &Bound<'_, PyDict>) -> PyResult<BedSpec> {
+fn bed_spec(count: usize, particle_size: f64, length: f64, width: f64, material: &PyMaterial, wall_material: &PyMaterial, gravity: f64, seed: u64, rock_params: &Bound<'_, PyDict>, energy: &str) -> PyResult<BedSpec> {
     Ok(BedSpec {
         count,
         particle_size,
@@ -132,6 +139,7 @@ fn bed_spec(count: usize, particle_size: f64, length: f64, width: f64, material:
         rock: rock_params_from(rock_params)?,
         gravity,
         seed,
+        contact_energy: contact_energy(energy)?,
     })
 }
 
@@ -201,10 +209,11 @@ fn deposit_dict<'py>(py: Python<'py>, deposit: &Deposit) -> PyResult<Bound<'py, 
 
 /// Deposit a rock bed (spec §1.2) and return it as a dict of arrays: vertices (list of (n_i, 3)
 /// body-frame arrays), positions (N, 3), orientations (N, 4) as (w, x, y, z), height,
-/// packing_fraction, stages (list of dicts), held. The GIL is released while the engine runs;
+/// packing_fraction, stages (list of dicts), held; `contact_energy` names the polyhedra's contact
+/// energy ("depth", "smooth" or "volume"). The GIL is released while the engine runs;
 /// `progress(dict)` is called every `check_every` steps and Ctrl-C aborts.
 #[pyfunction]
-#[pyo3(signature = (count, particle_size, length, width, material, wall_material, gravity, seed, rock_params, settings, progress = None))]
+#[pyo3(signature = (count, particle_size, length, width, material, wall_material, gravity, seed, rock_params, settings, progress = None, contact_energy = "depth"))]
 #[allow(clippy::too_many_arguments)]
 fn deposit_bed<'py>(
     py: Python<'py>,
@@ -219,15 +228,17 @@ fn deposit_bed<'py>(
     rock_params: &Bound<'py, PyDict>,
     settings: &Bound<'py, PyDict>,
     progress: Option<Py<PyAny>>,
+    contact_energy: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let spec = bed_spec(count, particle_size, length, width, material, wall_material, gravity, seed, rock_params)?;
+    let spec = bed_spec(count, particle_size, length, width, material, wall_material, gravity, seed, rock_params, contact_energy)?;
     let settings = deposit_settings(settings)?;
     let deposit = with_progress(py, progress, |report| core_deposit_bed(&spec, &settings, report))?;
     deposit_dict(py, &deposit)
 }
 
 /// The bed given by `inputs`, the dict of what it was deposited from (the Python `Bed.inputs`:
-/// count, particle_size, length, width, gravity, seed, rock_params, settings), its materials, and
+/// count, particle_size, length, width, gravity, seed, rock_params, settings and, when not the
+/// default "depth", contact_energy), its materials, and
 /// its arrays (`vertices`: list of (n_i, 3) body-frame arrays, `positions` (N, 3),
 /// `orientations` (N, 4) as (w, x, y, z)): its spec, its deposition settings and its rocks.
 fn given_bed(
@@ -241,7 +252,11 @@ fn given_bed(
     let item = |key: &str| inputs.get_item(key)?.ok_or_else(|| PyValueError::new_err(format!("the bed's inputs have no {key}")));
     let (length, width, particle_size): (f64, f64, f64) = (item("length")?.extract()?, item("width")?.extract()?, item("particle_size")?.extract()?);
     let rock_params = item("rock_params")?;
-    let spec = bed_spec(item("count")?.extract()?, particle_size, length, width, material, wall_material, item("gravity")?.extract()?, item("seed")?.extract()?, rock_params.cast()?)?;
+    let energy: String = match inputs.get_item("contact_energy")? {
+        Some(name) => name.extract()?,
+        None => ContactEnergy::default().name().to_string(),
+    };
+    let spec = bed_spec(item("count")?.extract()?, particle_size, length, width, material, wall_material, item("gravity")?.extract()?, item("seed")?.extract()?, rock_params.cast()?, &energy)?;
     let settings = deposit_settings(item("settings")?.cast()?)?;
     let (positions, orientations) = (vec3_rows("positions", positions)?, orientations.as_array());
     if vertices.len() != positions.len() || orientations.shape() != [positions.len(), 4] {

@@ -7,6 +7,7 @@ use numpy::{PyArray1, PyArray2, PyReadonlyArray2, ToPyArray};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rockfrag_core::contact::ClipNarrowPhase;
 use rockfrag_core::dynamics::{BodyDesc, Contactee, SavedContact, SavedContactee, SleepSettings, TimeStep, World};
 use rockfrag_core::geometry::ConvexPolyhedron;
 use rockfrag_core::material::Material;
@@ -51,9 +52,10 @@ impl PySimulation {
 #[pymethods]
 impl PySimulation {
     #[new]
-    #[pyo3(signature = (gravity = [0.0, 0.0, -9.81], dt = None, time_step_safety = None))]
-    fn new(gravity: [f64; 3], dt: Option<f64>, time_step_safety: Option<f64>) -> PyResult<Self> {
+    #[pyo3(signature = (gravity = [0.0, 0.0, -9.81], dt = None, time_step_safety = None, contact_energy = "depth"))]
+    fn new(gravity: [f64; 3], dt: Option<f64>, time_step_safety: Option<f64>, contact_energy: &str) -> PyResult<Self> {
         let mut sim = Simulation::new(World::new(vec3(gravity)));
+        sim.world.set_narrow_phase(Box::new(ClipNarrowPhase { energy: crate::scenario::contact_energy(contact_energy)? }));
         let step = match (dt, time_step_safety) {
             (Some(_), Some(_)) => return Err(PyValueError::new_err("give dt or time_step_safety, not both")),
             (Some(dt), None) => Some(TimeStep::Fixed(dt)),

@@ -253,6 +253,13 @@ KEYS: tuple[Key, ...] = (
         Range(0.0, 1.0, low_open=True)),
     Key("solver", "stiffness_scale", float, 1.0, "-", "contact stiffness softening f_s (K = f_s E L)",
         UNIT_OPEN_CLOSED),
+    Key("solver", "contact_energy", str, "depth", "-", "how two rocks' overlap and force are formed "
+        "(rockfrag_core::contact::ContactEnergy): \"depth\", the penetration depth pushed at the clipped "
+        "points' weighted centre (not conservative: resting rocks can creep); \"smooth\", the smooth "
+        "maximum of the clipped depths; \"volume\", the thickness of the rocks' intersection pushed as "
+        "the exact gradient of its energy (conservative; its narrow phase costs about 5 times depth's). "
+        "The bed is deposited with it too (it enters the bed cache's key when not \"depth\")",
+        choices=("depth", "smooth", "volume"), recorded_when_given=True),
     Key("solver", "max_time", float, 0.5, "s", "simulated time after which the run stops "
         "(end_reason max_time)", POSITIVE),
     Key("solver", "rest_speed", float, 0.05, "m/s", "the block and its large fragments are at rest "

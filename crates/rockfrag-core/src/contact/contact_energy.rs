@@ -92,6 +92,26 @@ pub enum ContactEnergy {
 }
 
 impl ContactEnergy {
+    /// Every contact energy, in declaration order.
+    pub const ALL: [ContactEnergy; 3] = [ContactEnergy::Depth, ContactEnergy::Smooth, ContactEnergy::Volume];
+
+    /// Its name in scenario files (`solver.contact_energy`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactEnergy::Depth => "depth",
+            ContactEnergy::Smooth => "smooth",
+            ContactEnergy::Volume => "volume",
+        }
+    }
+
+    /// The contact energy named `name`; an error naming the value and the allowed names.
+    pub fn from_name(name: &str) -> Result<ContactEnergy, String> {
+        Self::ALL.into_iter().find(|e| e.name() == name).ok_or_else(|| {
+            let allowed: Vec<String> = Self::ALL.iter().map(|e| format!("\"{}\"", e.name())).collect();
+            format!("contact energy \"{name}\" is not allowed: must be one of {}", allowed.join(", "))
+        })
+    }
+
     /// The contact of a touching pair from its clipped points and from the facet's depth δ
     /// (`depth`: δ along the facet's axis at its witness midpoint).
     pub fn contact(self, clipped: Option<Clipped>, depth: ContactGeometry) -> ContactGeometry {
@@ -123,4 +143,18 @@ pub fn volume_contact(a: Placed, b: Placed, axis: Vec3, near: Vec3) -> Option<Co
         return None;
     }
     Some(ContactGeometry { normal: a.orientation * (-o.gradient / push), overlap: o.thickness, point: a.to_world(o.centroid), force_factor: push, couple: a.orientation * (-o.couple / push) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ContactEnergy;
+
+    #[test]
+    fn names_read_back_and_a_bad_name_is_refused_with_the_allowed_ones() {
+        for e in ContactEnergy::ALL {
+            assert_eq!(ContactEnergy::from_name(e.name()), Ok(e));
+        }
+        let err = ContactEnergy::from_name("Volume").unwrap_err();
+        assert_eq!(err, "contact energy \"Volume\" is not allowed: must be one of \"depth\", \"smooth\", \"volume\"");
+    }
 }

@@ -1,4 +1,5 @@
 //! What a deposition is given: the bed's [`BedSpec`] and how it is settled, [`DepositSettings`].
+use crate::contact::ContactEnergy;
 use crate::geometry::RockParams;
 use crate::material::Material;
 
@@ -23,6 +24,8 @@ pub struct BedSpec {
     pub gravity: f64,
     /// Seed of the streams "bed-shape", "bed-orientation" and "bed-position".
     pub seed: u64,
+    /// The polyhedra's contact energy the bed is settled with (that of the impact that follows).
+    pub contact_energy: ContactEnergy,
 }
 
 /// How the bed is settled (see the module documentation for each speed-up).

@@ -64,6 +64,7 @@ fn one_rock() -> BedSpec {
         rock: RockParams::default(),
         gravity: 9.81,
         seed: 0,
+        contact_energy: crate::contact::ContactEnergy::Depth,
     }
 }
 

@@ -206,6 +206,7 @@ mod tests {
             rock: RockParams::default(),
             gravity: 9.81,
             seed: 0,
+            contact_energy: crate::contact::ContactEnergy::Depth,
         };
         let err = tile_bed(&spec, &cell, [2, 0], &DepositSettings::default(), &mut |_| Ok(())).unwrap_err();
         assert!(err.contains("bed.tile = [2, 0]") && err.contains("along y"), "{err}");

@@ -1,5 +1,6 @@
 //! The deposition's world: the box, the rocks, the materials and the sleeping it runs with.
 use super::settings::{BedSpec, DepositSettings};
+use crate::contact::ClipNarrowPhase;
 use crate::dynamics::sleep::UNBALANCED_WAKE;
 use crate::dynamics::{BodyDesc, SleepSettings, TimeStep, World};
 use crate::material::Material;
@@ -10,8 +11,8 @@ use crate::scenario::bed::BedRock;
 pub(super) const ROCK_MATERIAL: usize = 0;
 pub(super) const WALL_MATERIAL: usize = 1;
 
-/// A world with the box and the rocks, both materials' stiffness scales multiplied by `soften`
-/// and, if `elastic`, their restitution set to 1.
+/// A world with the box and the rocks, the spec's contact energy, both materials' stiffness
+/// scales multiplied by `soften` and, if `elastic`, their restitution set to 1.
 pub(super) fn build_world(
     spec: &BedSpec,
     soften: f64,
@@ -21,6 +22,7 @@ pub(super) fn build_world(
     settings: &DepositSettings,
 ) -> Result<World, String> {
     let mut world = World::new(Vec3::new(0.0, 0.0, -spec.gravity));
+    world.set_narrow_phase(Box::new(ClipNarrowPhase { energy: spec.contact_energy }));
     let stage_material = |m: &Material| Material {
         stiffness_scale: m.stiffness_scale * soften,
         restitution: if elastic { 1.0 } else { m.restitution },
