@@ -116,3 +116,57 @@ fn a_box_dropped_on_a_block_sticks_below_and_slides_above_atan_mu_with_the_volum
     let critical = MU.atan().to_degrees();
     onset("on a block, dropped 1 µm (Volume)", &[10.0, critical - 1.0, critical + 1.0, 40.0], |theta| slide_on_a_block(theta, ContactEnergy::Volume, 1e-6));
 }
+
+/// A 0.2 m cube resting face down on a fixed block (`Volume`), set spinning about the vertical
+/// at `spin` rad/s and run undamped for `duration` s: (time, ω_z) every 0.5 ms, the angle it
+/// turns through after `settled` s of it (the largest from its pose then), and its total
+/// energy's change as a fraction of the spin's kinetic energy.
+fn spin_on_a_block(spin: f64, duration: f64, settled: f64) -> (Vec<(f64, f64)>, f64, f64) {
+    let mut w = awake_world(Vec3::new(0.0, 0.0, -G));
+    let m = w.add_material(material(0.38, MU, 0.01)).unwrap();
+    w.set_narrow_phase(Box::new(ClipNarrowPhase { energy: ContactEnergy::Volume }));
+    w.add_body(BodyDesc { fixed: true, ..body(cuboid(1.0, 1.0, 0.4), m, Vec3::new(0.0, 0.0, -0.2), Vec3::ZERO) }).unwrap();
+    let id = w.add_body(body(cuboid(0.2, 0.2, 0.2), m, Vec3::new(0.0, 0.0, 0.1 + 1e-6), Vec3::ZERO)).unwrap();
+    w.set_numerical_damping(10.0);
+    w.step((1.0 / w.dt()) as usize).unwrap();
+    w.set_numerical_damping(0.0);
+    w.set_angular_velocity(id, Vec3::new(0.0, 0.0, spin)).unwrap();
+    let i = w.body_index(id).unwrap();
+    let (start, e0) = (w.time(), w.energy().total());
+    let kinetic = 0.5 * w.masses()[i] * 0.2 * 0.2 / 6.0 * spin * spin;
+    let every = (5e-4 / w.dt()).round() as usize;
+    let (mut trace, mut pose, mut turned) = (vec![], None, 0.0f64);
+    while w.time() < start + duration {
+        w.step(every).unwrap();
+        trace.push((w.time() - start, w.angular_velocities()[i].z));
+        let q = w.orientations()[i];
+        if w.time() - start >= settled {
+            let at: Rot3 = *pose.get_or_insert(q);
+            turned = turned.max(q.angle_between(at));
+        }
+    }
+    (trace, turned, (w.energy().total() - e0).abs() / kinetic)
+}
+
+/// Validation 2b (`Volume`, issue #13): a cube spinning on a face slows at M / I_z and then
+/// sticks. Full slip under a uniform pressure over the s × s face gives M = μ m g s
+/// (√2 + ln(1 + √2)) / 6 = 0.3826 μ m g s (the mean distance from the centre of a square);
+/// the twisting spring's disc of the same polar moment, (2/3) μ m g a with a = s/√3, gives
+/// 0.3849 (0.6 % more), so the deceleration must be within 1 % of the square's. Once stopped
+/// it only rings on the twisting spring (by at most M_c / K_r ≈ 3e-5 rad), and the energy books
+/// (the slip booked as friction) balance to 1e-4 of the spin's kinetic energy.
+#[test]
+fn a_spinning_cube_slows_at_the_twisting_friction_and_sticks() {
+    let (trace, turned, de) = spin_on_a_block(3.0, 0.2, 0.1);
+    let (s, i_per_m) = (0.2, 0.2 * 0.2 / 6.0);
+    let expected = MU * G * s * (2f64.sqrt() + (1.0 + 2f64.sqrt()).ln()) / 6.0 / i_per_m;
+    // The slope of ω_z over 0.25 .. 0.75 of the spin (least squares).
+    let fit: Vec<(f64, f64)> = trace.iter().copied().filter(|&(_, w)| w > 0.75 && w < 2.25).collect();
+    let n = fit.len() as f64;
+    let (mt, mw) = (fit.iter().map(|p| p.0).sum::<f64>() / n, fit.iter().map(|p| p.1).sum::<f64>() / n);
+    let slope = fit.iter().map(|p| (p.0 - mt) * (p.1 - mw)).sum::<f64>() / fit.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>();
+    println!("spinning cube (Volume): dω/dt = {slope:.3} rad/s² over {} samples, the square's −{expected:.3} ({:+.2} %); turned {turned:.2e} rad from 0.1 s to 0.2 s; |ΔE| {de:.2e} of the spin's kinetic energy", fit.len(), 100.0 * (-slope / expected - 1.0));
+    assert!(fit.len() > 20 && (-slope / expected - 1.0).abs() < 0.01, "dω/dt {slope} against −{expected}");
+    assert!(turned < 1e-4, "still turning: {turned} rad");
+    assert!(de < 1e-4, "energy books off by {de} of the spin's kinetic energy");
+}

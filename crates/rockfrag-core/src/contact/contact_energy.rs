@@ -55,10 +55,15 @@
 //!   δ = V / A_ref, was measured and dropped: a vertex (V ∝ d³) pushes with F ∝ d⁵ and sinks
 //!   millimetres into a face (bench/RESULTS.md, issue #13). Measured: 100 rocks (ε = 1, μ = 0)
 //!   drift 0.03 % in 1 s, a rocking rock 1e-7 m g d; a box dropped 1 µm onto a block sticks
-//!   up to atan μ − 1°. Not the default: it costs about 7 µs
-//!   per touching pair (5 times `Depth`'s narrow phase), and a rock resting on one convex
-//!   contact turns slowly about the contact's normal (one Coulomb spring at the centroid does
-//!   not resist twisting).
+//!   up to atan μ − 1°. Its force point, the centroid, stays in place under a twist about the
+//!   normal, so the contact carries the patch's radius of gyration ρ about the normal
+//!   (`ContactGeometry::twist_radius`) and its friction is a tangential and a twisting spring
+//!   under one Coulomb limit ([`super::twisting_law`]; a spinning cube slows at 0.6 % from the
+//!   uniformly pressed square's torque). Not the default: it costs about 7 µs per touching pair
+//!   (5 times `Depth`'s narrow phase), and its rocking is 10 to 100 times less damped than
+//!   `Depth`'s and `Smooth`'s (Walton–Braun's hysteresis acts on the one δ of Ω, which changes
+//!   little while the patch rolls from edge to edge), so rocks roll off a rock and leaning
+//!   rocks part where the others hold (bench/RESULTS.md, issue #13).
 use super::contact_geometry::{ContactGeometry, Placed};
 use super::contact_point::Clipped;
 use super::overlap_volume::overlap;
@@ -122,7 +127,7 @@ impl ContactEnergy {
                 if h < depth.overlap || c.normal.dot(depth.normal) < SMOOTH_TILT.cos() {
                     depth
                 } else if h <= SMOOTH_CAP * depth.overlap {
-                    ContactGeometry { normal: c.normal, overlap: h, point: c.point, force_factor: c.smooth.force_factor(), couple: Vec3::ZERO }
+                    ContactGeometry { normal: c.normal, overlap: h, point: c.point, force_factor: c.smooth.force_factor(), couple: Vec3::ZERO, twist_radius: 0.0 }
                 } else {
                     ContactGeometry { overlap: SMOOTH_CAP * depth.overlap, force_factor: SMOOTH_CAP, ..depth }
                 }
@@ -142,7 +147,7 @@ pub fn volume_contact(a: Placed, b: Placed, axis: Vec3, near: Vec3) -> Option<Co
     if !(push > 0.0) {
         return None;
     }
-    Some(ContactGeometry { normal: a.orientation * (-o.gradient / push), overlap: o.thickness, point: a.to_world(o.centroid), force_factor: push, couple: a.orientation * (-o.couple / push) })
+    Some(ContactGeometry { normal: a.orientation * (-o.gradient / push), overlap: o.thickness, point: a.to_world(o.centroid), force_factor: push, couple: a.orientation * (-o.couple / push), twist_radius: o.polar.sqrt() })
 }
 
 #[cfg(test)]

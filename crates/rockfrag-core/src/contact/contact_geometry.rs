@@ -22,6 +22,11 @@ pub struct ContactGeometry {
     /// exact gradient is a force at the overlap's centroid and a couple
     /// (`overlap_volume`).
     pub couple: Vec3,
+    /// ρ (m), the radius of gyration of the contact's patch about the normal, for the twisting
+    /// spring (`twisting_law`): the overlap-volume contact's, whose force point (the overlap's
+    /// centroid) a twist leaves in place. 0 (no twisting spring) for the other contacts, whose
+    /// force point moves with the bodies' twist and so stretches the tangential spring.
+    pub twist_radius: f64,
 }
 
 /// A shape at its world pose.

@@ -35,6 +35,8 @@ pub struct PairState {
     pub normal_history: NormalHistory,
     /// Tangential spring force on a (N).
     pub spring: Vec3,
+    /// Twisting spring moment on a about the contact normal (N m; `twisting_law`).
+    pub twist: f64,
     /// Normal force magnitude (N).
     pub normal_force: f64,
     /// The normal law's force F(δ) (N); `normal_force` is it times the geometry's force factor.
@@ -77,6 +79,7 @@ impl PairState {
             geometry: None,
             normal_history: NormalHistory::default(),
             spring: Vec3::ZERO,
+            twist: 0.0,
             normal_force: 0.0,
             law_force: 0.0,
             last_overlap: 0.0,
@@ -101,7 +104,7 @@ impl PairState {
 
     /// Whether the pair carries no contact history (nothing to forget).
     pub fn is_open(&self) -> bool {
-        self.last_overlap == 0.0 && self.normal_history.max_overlap == 0.0 && self.spring == Vec3::ZERO && self.force_a == Vec3::ZERO && self.elastic == 0.0
+        self.last_overlap == 0.0 && self.normal_history.max_overlap == 0.0 && self.spring == Vec3::ZERO && self.twist == 0.0 && self.force_a == Vec3::ZERO && self.elastic == 0.0
     }
 
     /// Forget the contact (it opened): history, forces, loading work (the narrow phase's cache

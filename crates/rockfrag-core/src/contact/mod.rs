@@ -12,7 +12,7 @@
 //! - a pair's cache and the dispatchers: `pair_cache`, `polyhedron_contact`, `plane_contact`,
 //!   `narrow_phase`;
 //! - candidate pairs and their state: `broad_phase`, `history`;
-//! - the laws: `normal_law`, `tangential_law`, `pair_law`.
+//! - the laws: `normal_law`, `tangential_law`, `twisting_law`, `pair_law`.
 pub mod broad_phase;
 pub mod clip;
 pub mod contact_energy;
@@ -39,6 +39,7 @@ pub mod shape;
 pub mod smooth_max;
 pub mod tangential_law;
 pub mod topology;
+pub mod twisting_law;
 
 pub use contact_energy::ContactEnergy;
 pub use contact_geometry::{ContactGeometry, Placed};

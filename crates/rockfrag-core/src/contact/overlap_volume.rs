@@ -90,6 +90,10 @@ pub struct Overlap {
     pub gradient: Vec3,
     /// H: the rate of δ per unit angular velocity of B is H + (c − x_B) × G (m).
     pub couple: Vec3,
+    /// ρ² (m²): Ω's second moment about the axis through c along G, per volume, the squared
+    /// radius of gyration about the normal of the patch Ω presses (a slab's: its cross-section's,
+    /// (w₁² + w₂²)/12 for a w₁ × w₂ rectangle).
+    pub polar: f64,
 }
 
 /// One body's faces in A's frame: `rotation`, `translation` take the shape's body frame there.
@@ -387,7 +391,9 @@ fn overlap_along(a: &ContactShape, b: &ContactShape, rotation: Mat3, translation
     } else {
         each_face(&side_b, faces_b, &region, &side_a, faces_a, false, frame, origin, integrate);
     }
-    Some(Overlap { volume, centroid: origin + frame * c, thickness, gradient: frame * gradient, couple: frame * couple })
+    let along = gradient.normalize_or_zero();
+    let polar = ((spread.x_axis.x + spread.y_axis.y + spread.z_axis.z - along.dot(spread * along)) / volume).max(0.0);
+    Some(Overlap { volume, centroid: origin + frame * c, thickness, gradient: frame * gradient, couple: frame * couple, polar })
 }
 
 #[cfg(test)]
@@ -417,6 +423,8 @@ mod tests {
             assert!((o.thickness - d / stretch.sqrt()).abs() < tol, "{d}: {o:?}");
             assert!((o.centroid - Vec3::new(0.3, -0.4, 0.5 - 0.5 * d)).length() < 1e-9, "{d}: {o:?}");
             assert!((o.gradient + Vec3::Z / stretch.powf(1.5)).length() < 1e-9 && o.couple.length() < 1e-9 * 0.5, "{d}: {o:?}");
+            // About the normal: the 0.5 × 0.5 square's (0.5² + 0.5²) / 12.
+            assert!((o.polar - 0.5 / 12.0).abs() < 1e-9, "{d}: {o:?}");
             // b's bottom face lies in the slab's plane: a cull axis off by round-off, and a
             // point taken at a corner of a's face, keep it whole.
             let off = overlap(&a, &b, Mat3::from_quat(Rot3::from_rotation_z(0.3)), t, Vec3::new(1e-15, -1e-15, 0.9999999999999999), Vec3::new(1.0, -1.0, 0.5)).unwrap();

@@ -67,7 +67,7 @@ pub fn plane_contact(body: Placed, point: Vec3, normal: Vec3, near: &mut NearVer
     let vertices = near.vertices(body.shape, local_normal, base);
     let m = SmoothMax::of(vertices, |v| base - local_normal.dot(v))?;
     let centroid = body.to_world(m.centroid());
-    Some(ContactGeometry { normal: -normal, overlap: m.overlap(), point: centroid + normal * m.half_depth(), force_factor: m.force_factor(), couple: Vec3::ZERO })
+    Some(ContactGeometry { normal: -normal, overlap: m.overlap(), point: centroid + normal * m.half_depth(), force_factor: m.force_factor(), couple: Vec3::ZERO, twist_radius: 0.0 })
 }
 
 #[cfg(test)]

@@ -96,7 +96,7 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache, energy: C
                     if energy == ContactEnergy::Volume {
                         return volume_contact(a, b, normal, witness_mid);
                     }
-                    let depth = ContactGeometry { normal, overlap, point: witness_mid, force_factor: 1.0, couple: Vec3::ZERO };
+                    let depth = ContactGeometry { normal, overlap, point: witness_mid, force_factor: 1.0, couple: Vec3::ZERO, twist_radius: 0.0 };
                     Some(energy.contact(clipped_centre(a, b, normal, None, &mut cache.aligned, &mut cache.faces), depth))
                 }
             }
@@ -143,7 +143,7 @@ fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: Op
     if energy == ContactEnergy::Volume {
         return volume_contact(a, b, normal, witness_mid);
     }
-    let depth = ContactGeometry { normal, overlap: facet.overlap, point: witness_mid, force_factor: 1.0, couple: Vec3::ZERO };
+    let depth = ContactGeometry { normal, overlap: facet.overlap, point: witness_mid, force_factor: 1.0, couple: Vec3::ZERO, twist_radius: 0.0 };
     Some(energy.contact(clipped_centre(a, b, normal, face, &mut cache.aligned, &mut cache.faces), depth))
 }
 

@@ -26,10 +26,7 @@ pub struct TangentialResponse {
 /// turns with the bodies), load it by `displacement` (tangential displacement of a relative
 /// to b, m), cap it at `friction · normal_force`.
 pub fn coulomb_spring(stiffness: f64, friction: f64, normal_force: f64, normal: Vec3, displacement: Vec3, spring: &mut Vec3) -> TangentialResponse {
-    let magnitude = spring.length();
-    let projected = *spring - normal * spring.dot(normal);
-    let projected_length = projected.length();
-    let rotated = if projected_length > 0.0 { projected * (magnitude / projected_length) } else { Vec3::ZERO };
+    let (rotated, magnitude) = turned_into_plane(*spring, normal);
     let tangential_displacement = displacement - normal * displacement.dot(normal);
     let trial = rotated - tangential_displacement * stiffness;
     let trial_length = trial.length();
@@ -43,6 +40,14 @@ pub fn coulomb_spring(stiffness: f64, friction: f64, normal_force: f64, normal: 
     };
     *spring = force;
     TangentialResponse { force, elastic_energy: 0.5 * force.length_squared() / stiffness, dissipated: dissipated.max(0.0) }
+}
+
+/// `spring` turned into the plane normal to `normal` keeping its magnitude, and the magnitude.
+pub(super) fn turned_into_plane(spring: Vec3, normal: Vec3) -> (Vec3, f64) {
+    let magnitude = spring.length();
+    let projected = spring - normal * spring.dot(normal);
+    let projected_length = projected.length();
+    (if projected_length > 0.0 { projected * (magnitude / projected_length) } else { Vec3::ZERO }, magnitude)
 }
 
 #[cfg(test)]

@@ -8,7 +8,9 @@
 //! all woke within 2 ms of a 0.4 m block's touch, 1074 of 1649 wakes by an awake neighbour at
 //! 1–5 cm/s of rotation). The springs are what is kept. The normal law's history (δ_max of
 //! Walton–Braun) is not: a bed is settled elastically (ε = 1, `scenario::deposit`, step 5), so its
-//! contacts lie on the loading line F = K δ, which is what a fresh contact adopts.
+//! contacts lie on the loading line F = K δ, which is what a fresh contact adopts. Nor is the
+//! overlap-volume contact's twisting moment (`contact::twisting_law`): a bed of `Volume`
+//! contacts restarts with it at zero.
 use super::body::BodyId;
 use super::error::EngineError;
 use super::world::World;

@@ -12,7 +12,8 @@ use crate::contact::history::{Contactee, PairGate, PairState};
 use crate::contact::{NarrowPhase, PairCache, Placed};
 use crate::contact::normal_law::walton_braun;
 use crate::contact::pair_law::{pair_law, particle_stiffness, PairLaw};
-use crate::contact::tangential_law::coulomb_spring;
+use crate::contact::tangential_law::{coulomb_spring, TangentialResponse};
+use crate::contact::twisting_law::sliding_and_twisting;
 use crate::material::Material;
 use crate::math::Vec3;
 use std::time::Instant;
@@ -109,7 +110,16 @@ fn apply_laws(cx: &LawContext, p: &mut PairState) {
     }
     let normal_force = normal.force * g.force_factor;
     let relative = point_velocity(b, ia, g.point) - v_b;
-    let tangential = coulomb_spring(law.tangential, law.friction, normal_force, g.normal, relative * cx.dt, &mut p.spring);
+    // The tangential spring; with a patch radius (the overlap-volume contact) it and the
+    // twisting spring under one limit (`twisting_law`), its torque `twisting`.
+    let (tangential, twisting) = if g.twist_radius > 0.0 {
+        let spin_b = if matches!(p.b, Contactee::Body(_)) { b.angular_velocities[ib] } else { Vec3::ZERO };
+        let twist = (b.angular_velocities[ia] - spin_b).dot(g.normal) * cx.dt;
+        let r = sliding_and_twisting(law.tangential, law.friction, normal_force, g.twist_radius, g.normal, relative * cx.dt, twist, &mut p.spring, &mut p.twist);
+        (TangentialResponse { force: r.force, elastic_energy: r.elastic_energy, dissipated: r.dissipated }, Some(r.torque))
+    } else {
+        (coulomb_spring(law.tangential, law.friction, normal_force, g.normal, relative * cx.dt, &mut p.spring), None)
+    };
     p.law_force = normal.force;
     p.normal_force = normal_force;
     p.last_overlap = g.overlap;
@@ -129,6 +139,12 @@ fn apply_laws(cx: &LawContext, p: &mut PairState) {
         Contactee::Body(_) => (g.point - b.positions[ib]).cross(-p.force_a) + g.couple * normal_force,
         Contactee::Wall(_) => Vec3::ZERO,
     };
+    if let Some(t) = twisting {
+        p.torque_a += t;
+        if matches!(p.b, Contactee::Body(_)) {
+            p.torque_b -= t;
+        }
+    }
 }
 
 /// The temporary contact damping force on body a (see `World::set_contact_damping`):
