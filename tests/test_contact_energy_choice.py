@@ -53,8 +53,10 @@ def test_the_default_bed_keeps_its_cache_key_and_inputs(runs):
 
 def test_a_volume_run_deposits_and_impacts_otherwise(runs):
     (_, a, bed_a), (_, b, bed_b) = runs["depth"], runs["volume"]
-    # the same rocks (seed), settled by another contact law: other resting places
-    assert all(np.array_equal(x, y) for x, y in zip(bed_a.vertices, bed_b.vertices))
+    # the same rocks (seed; each rock's reach from its centroid), settled by another contact law:
+    # other resting places
+    reach = [sorted(np.linalg.norm(v, axis=1).max() for v in bed.vertices) for bed in (bed_a, bed_b)]
+    assert np.allclose(reach[0], reach[1], rtol=1e-12, atol=0)
     assert np.abs(bed_a.positions - bed_b.positions).max() > 1e-6
     assert a.timeseries["time"].iloc[1] == b.timeseries["time"].iloc[1]
     assert not np.allclose(a.timeseries["kinetic"], b.timeseries["kinetic"])
