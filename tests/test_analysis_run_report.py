@@ -95,6 +95,8 @@ def test_force_chain_sequence_from_first_contact_to_quasi_static(tmp_path):
     chosen = sequence_snapshots(snaps, t_imp=0.0035, count=4)
     assert [round(t["time"].iloc[0], 4) for _, t in chosen] == [0.004, 0.008, 0.014, 0.02]
     assert len(sequence_snapshots(snaps[:3], t_imp=0.0)) == 3      # fewer than asked: all of them
+    empty = _snapshot(0.0, 1.0).iloc[:0]                           # t = 0, before the first step
+    assert sequence_snapshots([(0, empty)] + snaps, t_imp=None, count=4)[0][1]["time"].iloc[0] == 0.002
     with pytest.raises(ValueError, match="at least 3"):
         sequence_snapshots(snaps, 0.0, count=2)
     # the run report draws the sequence, one force scale for every panel

@@ -46,6 +46,8 @@ def sequence_snapshots(snapshots: list[tuple[int, pd.DataFrame]], t_imp: float |
     """``count`` snapshots from first contact to quasi-static, as the study's Fig. 6 shows them:
     the first at or after ``t_imp``, the one of largest total normal force, the last, and the
     others evenly spaced in time between the peak and the last (fewer when fewer exist).
+    Snapshots without a contact (the one at t = 0, written before the first step has computed
+    any force) have nothing to draw and are passed over.
 
     Parameters
     ----------
@@ -58,7 +60,7 @@ def sequence_snapshots(snapshots: list[tuple[int, pd.DataFrame]], t_imp: float |
     """
     if count < 3:
         raise ValueError(f"count = {count}: at least 3 (first contact, peak, last)")
-    after = [(k, t) for k, t in snapshots if t_imp is None or t["time"].iloc[0] >= t_imp - 1e-12]
+    after = [(k, t) for k, t in snapshots if len(t) and (t_imp is None or t["time"].iloc[0] >= t_imp - 1e-12)]
     if len(after) <= count:
         return after
     times = np.array([t["time"].iloc[0] for _, t in after])
