@@ -43,6 +43,9 @@ def _parse(argv):
     p.add_argument("--stiffness-scale", type=float, default=0.1, help="f_s of every contact (default 0.1)")
     p.add_argument("--dt", type=float, default=1e-5, help="fixed time step, s (default 1e-5)")
     p.add_argument("--seed", type=int, default=1, help="bed and block seed (default 1)")
+    p.add_argument("--contact-energy", default="depth", choices=("depth", "smooth", "volume"),
+                   help="the polyhedra's contact energy of the impact (solver.contact_energy; default depth); "
+                        "the bed is the one settled with depth, the same bed for every choice")
     p.add_argument("--no-sleep", action="store_true", help="integrate every body every step "
                    "(default: the engine's sleeping of bodies at rest is on)")
     p.add_argument("--cache-dir", default=str(ROOT / ".cache" / "beds"), help="settled bed cache")
@@ -90,7 +93,7 @@ def main(argv=None) -> int:
     bed = rockfrag.deposit_bed(args.bed_count, 0.2, 2.0, 2.0, ore, args.seed, cache_dir=args.cache_dir,
                                settings=args.bed_settings, progress=_deposit_progress)
     bed_s = time.perf_counter() - t0
-    sim = rockfrag.Simulation(dt=args.dt)
+    sim = rockfrag.Simulation(dt=args.dt, contact_energy=args.contact_energy)
     sim.sleep = not args.no_sleep
     sim.add_bed(bed, wall_height=bed.height + 2.0)
     block = random_rock(1.0, args.seed + 1_000_003)  # centroid at the origin, unrotated
@@ -112,7 +115,7 @@ def main(argv=None) -> int:
     print(f"bed: {bed.count} rocks, height {bed.height:.3f} m, packing fraction {bed.packing_fraction:.3f} "
           f"({'cached' if bed_s < 5 else 'deposited'} in {bed_s:.1f} s)")
     print(f"bodies {bodies}, steps {steps} (dt {sim.dt:g} s, {args.duration:g} s simulated), threads {args.threads}, "
-          f"sleeping {'off' if args.no_sleep else 'on'}")
+          f"sleeping {'off' if args.no_sleep else 'on'}, contact energy {args.contact_energy}")
     print(f"wall {wall:.2f} s (CPU {cpu:.2f} s, all threads), {rate:.3e} particle-steps/s, {1e6 * wall / steps:.1f} us/step")
     print(f"awake at the end: {int(np.count_nonzero(~sim.asleep))} of {bodies} bodies; load average {_loadavg()}")
     print("per step: " + ", ".join(f"{k} {1e6 * v:.1f} us" for k, v in phases.items()))
@@ -125,6 +128,7 @@ def main(argv=None) -> int:
     print(json.dumps({"bodies": bodies, "steps": steps, "threads": args.threads, "wall_s": wall, "cpu_s": cpu,
                       "particle_steps_per_s": rate, "dt": sim.dt, "duration": args.duration,
                       "stiffness_scale": args.stiffness_scale, "sleep": not args.no_sleep,
+                      "contact_energy": args.contact_energy,
                       "phase_us_per_step": {k: 1e6 * v for k, v in phases.items()},
                       "block_z_end": float(block_z), "block_vz_end": float(block_vz),
                       "awake_end": int(np.count_nonzero(~sim.asleep)), "loadavg": _loadavg()}))

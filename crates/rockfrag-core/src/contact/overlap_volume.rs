@@ -56,6 +56,10 @@ const KEPT_POINTS: usize = 256;
 /// B's clipped faces kept from the moments' pass (beyond it, they are clipped again).
 const KEPT_FACES: usize = 64;
 
+/// The other body's candidate planes taken into the contact frame once per pass (beyond it,
+/// each clip takes its plane there again).
+const KEPT_PLANES: usize = 64;
+
 /// An overlap thinner than this times the bodies' bounding radii is no contact: its moments
 /// would be round-off (fragments born face to face overlap by 1e-17 m), and the energy left
 /// out, ½ K δ², is below 1e-12 of m g d.
@@ -96,31 +100,43 @@ pub struct Overlap {
     pub polar: f64,
 }
 
-/// One body's faces in A's frame: `rotation`, `translation` take the shape's body frame there.
+/// One body's faces: `rotation`, `translation` take the shape's body frame to A's, `to`,
+/// `shift` to the contact frame (y = `to` x_body + `shift`, one product per point).
 struct Side<'s> {
     shape: &'s ContactShape,
     rotation: Mat3,
     translation: Vec3,
+    to: Mat3,
+    shift: Vec3,
 }
 
-impl Side<'_> {
-    fn point(&self, v: usize) -> Vec3 {
-        self.rotation * self.shape.vertices[v] + self.translation
+impl<'s> Side<'s> {
+    /// The side of `shape` at `rotation`, `translation` in A's frame, seen in the contact frame
+    /// `frame`ᵀ (x − `origin`).
+    fn new(shape: &'s ContactShape, rotation: Mat3, translation: Vec3, frame: Mat3, origin: Vec3) -> Self {
+        let to_frame = frame.transpose();
+        Side { shape, rotation, translation, to: to_frame * rotation, shift: to_frame * (translation - origin) }
     }
 
+    /// Vertex `v` in the contact frame.
+    fn at(&self, v: usize) -> Vec3 {
+        self.to * self.shape.vertices[v] + self.shift
+    }
+
+    /// Face `f`'s plane n·y ≤ offset in the contact frame.
     fn plane(&self, f: usize) -> (Vec3, f64) {
-        let n = self.rotation * self.shape.face_normals[f];
-        (n, self.shape.face_offsets[f] + n.dot(self.translation))
+        let n = self.to * self.shape.face_normals[f];
+        (n, self.shape.face_offsets[f] + n.dot(self.shift))
     }
 
     /// The cap of the body beyond `bound` along `axis` (n·x > bound when `above`, else
     /// n·x < bound): the faces that reach into it, in `out`, and its bounding box in the
-    /// contact frame (`frame`ᵀ (x − `origin`)); `None` if the shape has more than
+    /// contact frame; `None` if the shape has more than
     /// MAX_CANDIDATES faces or vertices (then every face is a candidate, in no box). The
     /// vertices beyond the plane are found by a walk from the support vertex (on a convex
     /// polyhedron they are joined by edges); the cap's corners are they and the points where
     /// their edges cross the plane.
-    fn cap(&self, axis: Vec3, bound: f64, above: bool, frame: Mat3, origin: Vec3, out: &mut [u16; MAX_CANDIDATES]) -> Option<(usize, Aabb)> {
+    fn cap(&self, axis: Vec3, bound: f64, above: bool, out: &mut [u16; MAX_CANDIDATES]) -> Option<(usize, Aabb)> {
         let shape = self.shape;
         if shape.face_normals.len() > MAX_CANDIDATES || shape.vertices.len() > MAX_CANDIDATES {
             return None;
@@ -133,8 +149,7 @@ impl Side<'_> {
         if top <= bound {
             return Some((0, cap));
         }
-        let to_frame = frame.transpose();
-        let at = |v: usize| to_frame * (self.point(v) - origin);
+        let at = |v: usize| self.at(v);
         let (mut seen_v, mut seen_f) = ([0u64; MAX_CANDIDATES / 64], [0u64; MAX_CANDIDATES / 64]);
         let mut stack = [0u16; MAX_CANDIDATES];
         let (mut depth, mut len) = (1, 0);
@@ -171,11 +186,10 @@ impl Side<'_> {
     }
 
     /// Whether face `f`'s bounding box in the contact frame meets `region`.
-    fn face_meets(&self, f: usize, frame: Mat3, origin: Vec3, region: &Aabb) -> bool {
-        let to_frame = frame.transpose();
+    fn face_meets(&self, f: usize, region: &Aabb) -> bool {
         let mut b = Aabb::EMPTY;
         for &v in self.shape.face(f) {
-            b.add(to_frame * (self.point(v) - origin));
+            b.add(self.at(v));
         }
         b.min.cmple(region.max).all() && b.max.cmpge(region.min).all()
     }
@@ -244,38 +258,43 @@ impl KeptFaces {
 
 /// Each candidate face of `clipped` clipped by the box `region` (contact frame, the slab
 /// along its third axis) and by the candidate face planes of `by`, handed to `each` with its
-/// outward normal, both in the contact frame (`frame`ᵀ (x − `origin`)); `skip_flush` drops a
-/// face lying in one of `by`'s planes with the same outward normal.
-#[allow(clippy::too_many_arguments)]
-fn each_face(clipped: &Side, faces: Option<&[u16]>, region: &Aabb, by: &Side, by_faces: Option<&[u16]>, skip_flush: bool, frame: Mat3, origin: Vec3, mut each: impl FnMut(&[Vec3], Vec3)) {
+/// outward normal, both in the contact frame; `skip_flush` drops a face lying in one of `by`'s
+/// planes with the same outward normal. `by`'s candidate planes are taken into the frame once.
+fn each_face(clipped: &Side, faces: Option<&[u16]>, region: &Aabb, by: &Side, by_faces: Option<&[u16]>, skip_flush: bool, mut each: impl FnMut(&[Vec3], Vec3)) {
     let count = |f: Option<&[u16]>, s: &Side| f.map_or(s.shape.face_normals.len(), <[u16]>::len);
     let index = |f: Option<&[u16]>, k: usize| f.map_or(k, |f| f[k] as usize);
-    let to_frame = frame.transpose();
+    let planes_len = count(by_faces, by);
+    let mut planes = [(Vec3::ZERO, 0.0); KEPT_PLANES];
+    let kept = planes_len <= KEPT_PLANES;
+    if kept {
+        for (j, plane) in planes[..planes_len].iter_mut().enumerate() {
+            *plane = by.plane(index(by_faces, j));
+        }
+    }
     let mut poly = Polygon::new();
     'faces: for k in 0..count(faces, clipped) {
         let f = index(faces, k);
         let (n, offset) = clipped.plane(f);
         poly.clear();
         for &v in clipped.shape.face(f) {
-            poly.push(to_frame * (clipped.point(v) - origin));
+            poly.push(clipped.at(v));
         }
-        let n_frame = to_frame * n;
         for (k, e) in [Vec3::X, Vec3::Y, Vec3::Z].into_iter().enumerate() {
             let (low, high) = (region.min[k], region.max[k]);
             if (high.is_finite() && !poly.clip(e, high)) || (low.is_finite() && !poly.clip(-e, -low)) || poly.points().len() < 3 {
                 continue 'faces;
             }
         }
-        for j in 0..count(by_faces, by) {
-            let (m, o) = by.plane(index(by_faces, j));
+        for j in 0..planes_len {
+            let (m, o) = if kept { planes[j] } else { by.plane(index(by_faces, j)) };
             if skip_flush && n.dot(m) > 1.0 - FLUSH_TOL && (offset - o).abs() <= FLUSH_TOL * (1.0 + offset.abs()) {
                 continue 'faces;
             }
-            if !poly.clip(to_frame * m, o - m.dot(origin)) || poly.points().len() < 3 {
+            if !poly.clip(m, o) || poly.points().len() < 3 {
                 continue 'faces;
             }
         }
-        each(poly.points(), n_frame);
+        each(poly.points(), n);
     }
 }
 
@@ -291,8 +310,6 @@ pub fn overlap(a: &ContactShape, b: &ContactShape, rotation: Mat3, translation: 
 }
 
 fn overlap_along(a: &ContactShape, b: &ContactShape, rotation: Mat3, translation: Vec3, axis: Vec3, near: Vec3, realign: bool) -> Option<Overlap> {
-    let side_a = Side { shape: a, rotation: Mat3::IDENTITY, translation: Vec3::ZERO };
-    let side_b = Side { shape: b, rotation, translation };
     let hi = a.support(axis);
     let lo = axis.dot(translation) - b.support(-(rotation.transpose() * axis));
     if hi - lo <= MIN_SLAB * (a.bounding_radius + b.bounding_radius) {
@@ -302,10 +319,12 @@ fn overlap_along(a: &ContactShape, b: &ContactShape, rotation: Mat3, translation
     let (e1, e2) = axis.any_orthonormal_pair();
     let frame = Mat3::from_cols(e1, e2, axis);
     let origin = near + axis * (0.5 * (hi + lo) - axis.dot(near));
+    let side_a = Side::new(a, Mat3::IDENTITY, Vec3::ZERO, frame, origin);
+    let side_b = Side::new(b, rotation, translation, frame, origin);
     // Ω lies in both caps: A beyond lo, B below hi; only faces meeting both boxes can bound it.
     let (mut cand_a, mut cand_b) = ([0u16; MAX_CANDIDATES], [0u16; MAX_CANDIDATES]);
-    let cap_a = side_a.cap(axis, lo, true, frame, origin, &mut cand_a);
-    let cap_b = side_b.cap(axis, hi, false, frame, origin, &mut cand_b);
+    let cap_a = side_a.cap(axis, lo, true, &mut cand_a);
+    let cap_b = side_b.cap(axis, hi, false, &mut cand_b);
     let mut region = Aabb { min: Vec3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, lo - axis.dot(origin)), max: Vec3::new(f64::INFINITY, f64::INFINITY, hi - axis.dot(origin)) };
     for cap in [cap_a, cap_b].iter().flatten() {
         region = region.meet(&cap.1);
@@ -321,7 +340,7 @@ fn overlap_along(a: &ContactShape, b: &ContactShape, rotation: Mat3, translation
         cap.map(|(len, _)| {
             let mut kept = 0;
             for k in 0..len {
-                if side.face_meets(list[k] as usize, frame, origin, &region) {
+                if side.face_meets(list[k] as usize, &region) {
                     list[kept] = list[k];
                     kept += 1;
                 }
@@ -335,12 +354,12 @@ fn overlap_along(a: &ContactShape, b: &ContactShape, rotation: Mat3, translation
     let mut m = Moments { volume: 0.0, first: Vec3::ZERO, second: Mat3::ZERO };
     let mut kept = KeptFaces { points: [Vec3::ZERO; KEPT_POINTS], faces: [(0, 0, Vec3::ZERO); KEPT_FACES], len: 0, count: 0, complete: true };
     let mut area_b = Vec3::ZERO;
-    each_face(&side_b, faces_b, &region, &side_a, faces_a, false, frame, origin, |pts, n| {
+    each_face(&side_b, faces_b, &region, &side_a, faces_a, false, |pts, n| {
         m.add(pts);
         kept.push(pts, n);
         area_b += (1..pts.len() - 1).map(|k| (pts[k] - pts[0]).cross(pts[k + 1] - pts[0])).sum::<Vec3>() * 0.5;
     });
-    each_face(&side_a, faces_a, &region, &side_b, faces_b, true, frame, origin, |pts, _| m.add(pts));
+    each_face(&side_a, faces_a, &region, &side_b, faces_b, true, |pts, _| m.add(pts));
     let volume = m.volume;
     if !(volume > 0.0) {
         return None;
@@ -389,7 +408,7 @@ fn overlap_along(a: &ContactShape, b: &ContactShape, rotation: Mat3, translation
             integrate(&kept.points[start..start + len], n);
         }
     } else {
-        each_face(&side_b, faces_b, &region, &side_a, faces_a, false, frame, origin, integrate);
+        each_face(&side_b, faces_b, &region, &side_a, faces_a, false, integrate);
     }
     let along = gradient.normalize_or_zero();
     let polar = ((spread.x_axis.x + spread.y_axis.y + spread.z_axis.z - along.dot(spread * along)) / volume).max(0.0);
