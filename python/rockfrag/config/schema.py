@@ -257,7 +257,8 @@ KEYS: tuple[Key, ...] = (
         "(rockfrag_core::contact::ContactEnergy): \"depth\", the penetration depth pushed at the clipped "
         "points' weighted centre (not conservative: resting rocks can creep); \"smooth\", the smooth "
         "maximum of the clipped depths; \"volume\", the thickness of the rocks' intersection pushed as "
-        "the exact gradient of its energy (conservative; its narrow phase costs about 5 times depth's). "
+        "the exact gradient of its energy, with a twisting friction (conservative, but its rocking is "
+        "barely damped; its narrow phase costs 5 to 9 times depth's, bench/RESULTS.md). "
         "The bed is deposited with it too (it enters the bed cache's key when not \"depth\")",
         choices=("depth", "smooth", "volume"), recorded_when_given=True),
     Key("solver", "max_time", float, 0.5, "s", "simulated time after which the run stops "
