@@ -114,13 +114,16 @@ def test_probe_fit_recovers_k_with_a_narrower_interval():
     assert probe.ci_high - probe.ci_low < 0.6 * (binom.ci_high - binom.ci_low)
 
 
-def test_analyze_a_probe_sweep(tmp_path):
+def test_analyze_a_probe_sweep(tmp_path, capsys):
     root = tmp_path / "sweep"
     _probe_sweep(root, np.random.default_rng(5))
     out = tmp_path / "analysis"
     assert main(["analyze", str(root), "--out", str(out), "--bootstrap", "50"]) == 0
     fits = pd.read_csv(out / "tables" / "fit.csv")
     assert list(fits["estimator"]) == ["binomial", "probe"]
+    printed = capsys.readouterr().out          # both fits, each named
+    for name, k in zip(["broken/repeats", "probe P̂"], fits["k"]):
+        assert f"k ({name}) = {k:.4f}" in printed
     k_file = model.read_k_file(out / "k.json")
     assert k_file == pytest.approx(fits.loc[fits["estimator"] == "probe", "k"].iloc[0])
     assert json.loads((out / "k.json").read_text())["method"].startswith("Levenberg-Marquardt, P* = k sqrt(v*) on the probe")

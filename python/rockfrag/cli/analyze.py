@@ -58,11 +58,12 @@ def _cmd_analyze(args) -> int:
     result, ok = call_reporting(compute)
     if not ok:
         return EXIT_BAD_INPUT
-    fit = result.fit
-    boot = (f", bootstrap [{fit.bootstrap_low:.4f}, {fit.bootstrap_high:.4f}]"
-            if fit.n_bootstrap else "")
-    print(f"k = {fit.k:.4f} ± {fit.k_se:.4f}, 95 % CI [{fit.ci_low:.4f}, {fit.ci_high:.4f}]{boot}, "
-          f"R² = {fit.r_squared:.3f} ({fit.n_points} points)")
+    fits = [("broken/repeats", result.fit)] + ([("probe P̂", result.probe_fit)] if result.probe_fit else [])
+    for name, fit in fits:
+        boot = (f", bootstrap [{fit.bootstrap_low:.4f}, {fit.bootstrap_high:.4f}]"
+                if fit.n_bootstrap else "")
+        print(f"k ({name}) = {fit.k:.4f} ± {fit.k_se:.4f}, 95 % CI [{fit.ci_low:.4f}, {fit.ci_high:.4f}]"
+              f"{boot}, R² = {fit.r_squared:.3f} ({fit.n_points} points)")
     k_file = result.out_dir / "k.json"
     print(f"wrote {len(result.files)} files to {result.out_dir}; report: "
           f"{result.out_dir / 'report.html'}"
