@@ -114,6 +114,24 @@ def test_probe_fit_recovers_k_with_a_narrower_interval():
     assert probe.ci_high - probe.ci_low < 0.6 * (binom.ci_high - binom.ci_low)
 
 
+def test_a_misfitting_model_widens_the_interval_by_the_birge_ratio():
+    """P̂ that rises as v* (not sqrt(v*)) with small errors: χ²/dof >> 1; the covariance
+    interval, widened by sqrt(χ²/dof), holds the misfit and is wider than the bootstrap's, which
+    resamples the runs' noise only; without the widening it would be narrower than that."""
+    rng = np.random.default_rng(3)
+    x, Dstar, samples = [], [], []
+    for D in (0.2, 0.4, 1.0):
+        for h in (1.0, 2.0, 5.0, 10.0):
+            v = 2 * h / D
+            P = min(0.95, 0.004 * v * (1 - math.exp(-D / 0.2)))
+            x.append(math.sqrt(v)), Dstar.append(D / 0.2), samples.append(_end_probabilities(rng, P, 20, spread=0.1))
+    fit = fit_slope_probe(x, Dstar, samples, n_bootstrap=300, seed=2)
+    assert fit.chi2 / fit.dof > 10 and fit.error_scale == pytest.approx(math.sqrt(fit.chi2 / fit.dof))
+    covariance, bootstrap = fit.ci_high - fit.ci_low, fit.bootstrap_high - fit.bootstrap_low
+    assert covariance > 2 * bootstrap
+    assert covariance / fit.error_scale < bootstrap
+
+
 def test_analyze_a_probe_sweep(tmp_path, capsys):
     root = tmp_path / "sweep"
     _probe_sweep(root, np.random.default_rng(5))

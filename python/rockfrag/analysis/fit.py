@@ -9,8 +9,13 @@ with sqrt(v*) = v_imp / sqrt(g D) = sqrt(2 h / D). The slope k is found by Leven
 σ* = σ_P / f and σ_P the binomial standard error of each point, or — where P is 0 or 1 and the
 binomial error vanishes — the one-sigma Wilson half-width (:func:`probability_sigma`).
 
-The 95 % interval of k comes from the covariance of the fit (σ treated as known, Student t with
-n − 1 degrees of freedom) and, separately, from a bootstrap over runs.
+The 95 % interval of k comes from the covariance of the fit (Student t with n − 1 degrees of
+freedom) and, separately, from a bootstrap over runs. σ is treated as known unless the points
+scatter about the fitted model by more than their errors: then the standard error is widened by
+the Birge ratio sqrt(χ²/(n − 1)) (R. T. Birge 1932; the Particle Data Group's scale factor;
+``scipy.optimize.curve_fit`` with ``absolute_sigma=False``), so that a model that misfits — the
+probe estimator's small errors make χ²/(n − 1) ≫ 1 then — does not get an interval that only
+its errors, not its misfit, set.
 
 :func:`fit_slope_probe` fits the same model to the probe estimator P̂ of each point
 (:mod:`rockfrag.analysis.probability`), weighted by its standard error (floored,
@@ -35,7 +40,8 @@ class SlopeFit:
     k : float
         Fitted slope of P* = k sqrt(v*).
     k_se : float
-        Its standard error from the covariance (J^T J)^-1 of the weighted fit.
+        Its standard error from the covariance (J^T J)^-1 of the weighted fit, times
+        ``error_scale``.
     ci_low, ci_high : float
         Confidence interval of k from the covariance (Student t, n − 1 dof; normal for a
         single point).
@@ -52,6 +58,8 @@ class SlopeFit:
     bootstrap_low, bootstrap_high : float
         Percentile bootstrap interval (NaN if no bootstrap was made).
     n_bootstrap : int
+    error_scale : float
+        The Birge ratio max(1, sqrt(χ²/dof)) that widened k_se (1 for a single point).
     """
 
     k: float
@@ -66,6 +74,7 @@ class SlopeFit:
     bootstrap_low: float = np.nan
     bootstrap_high: float = np.nan
     n_bootstrap: int = 0
+    error_scale: float = 1.0
 
     def as_dict(self) -> dict:
         return {k: (float(v) if isinstance(v, (float, np.floating)) else v)
@@ -185,17 +194,20 @@ def _percentiles(draws, confidence: float) -> tuple[float, float]:
 
 
 def _slope_fit(k, k_se, x, y, cap, sigma, confidence, boot, n_bootstrap) -> SlopeFit:
-    """The SlopeFit of slope ``k`` (± ``k_se``) fitted to P* = ``y`` ± ``sigma`` at sqrt(v*) = ``x``."""
+    """The SlopeFit of slope ``k`` (± ``k_se`` for known ``sigma``) fitted to P* = ``y`` ± ``sigma``
+    at sqrt(v*) = ``x``; ``k_se`` widened by the Birge ratio when χ²/dof > 1 (module docstring)."""
     dof = x.size - 1
     t = stats.t.ppf(0.5 + confidence / 2, dof) if dof > 0 else stats.norm.ppf(0.5 + confidence / 2)
     y_fit = np.minimum(k * x, cap)
     ss_tot = np.sum((y - y.mean()) ** 2)
     r2 = 1.0 - np.sum((y - y_fit) ** 2) / ss_tot if ss_tot > 0 else np.nan
     chi2 = float(np.sum(((y - y_fit) / sigma) ** 2))
+    scale = float(np.sqrt(max(1.0, chi2 / dof))) if dof > 0 else 1.0
+    k_se = k_se * scale
     return SlopeFit(k=k, k_se=k_se, ci_low=k - t * k_se, ci_high=k + t * k_se,
                     confidence=confidence, r_squared=float(r2), chi2=chi2, dof=dof,
                     n_points=int(x.size), bootstrap_low=float(boot[0]),
-                    bootstrap_high=float(boot[1]), n_bootstrap=int(n_bootstrap))
+                    bootstrap_high=float(boot[1]), n_bootstrap=int(n_bootstrap), error_scale=scale)
 
 
 def fit_slope_probe(sqrt_velocity_ratio, size_ratio, run_probabilities, confidence: float = 0.95,
