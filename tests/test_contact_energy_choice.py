@@ -58,8 +58,11 @@ def test_a_volume_run_deposits_and_impacts_otherwise(runs):
     reach = [sorted(np.linalg.norm(v, axis=1).max() for v in bed.vertices) for bed in (bed_a, bed_b)]
     assert np.allclose(reach[0], reach[1], rtol=1e-12, atol=0)
     assert np.abs(bed_a.positions - bed_b.positions).max() > 1e-6
-    assert a.timeseries["time"].iloc[1] == b.timeseries["time"].iloc[1]
-    assert not np.allclose(a.timeseries["kinetic"], b.timeseries["kinetic"])
+    # the same sampling (the time is summed step by step: equal to round-off, not bit for bit)
+    assert a.timeseries["time"].iloc[1] == pytest.approx(b.timeseries["time"].iloc[1], rel=1e-12)
+    ka, kb = (r.timeseries["kinetic"].to_numpy() for r in (a, b))
+    n = min(len(ka), len(kb))                  # the runs may end at different times
+    assert not np.allclose(ka[:n], kb[:n])
     assert a.outcome["e_cum_final"] != b.outcome["e_cum_final"]
 
 
