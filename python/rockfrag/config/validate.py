@@ -170,13 +170,13 @@ def resolve(values: dict) -> dict:
     reach = max(b["size"] for b in blocks)
     span_x, span_y = (max(b["offset"][i] for b in blocks) - min(b["offset"][i] for b in blocks) for i in (0, 1))
     in_d, in_block = out["bed.span"]
-    cell = out["bed.tile_cell"]
+
+    def side(spread: float) -> float:
+        return derived_side(max(in_d * d, spread + in_block * reach), out["bed.tile_cell"])
     if out["bed.length"] is None:
-        out["bed.length"] = derived_side(max(in_d * d, span_x + in_block * reach), cell)
+        out["bed.length"] = side(span_x)
     if out["bed.width"] is None:
-        several = values.get("blocks") is not None
-        out["bed.width"] = (derived_side(max(in_d * d, span_y + in_block * reach), cell) if several
-                            else out["bed.length"])
+        out["bed.width"] = side(span_y) if values.get("blocks") is not None else out["bed.length"]
     if out["bed.count"] is None:
         if out["bed.layer_height"] is None:
             out["bed.layer_height"] = 3.0 * d
