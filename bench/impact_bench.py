@@ -43,7 +43,7 @@ def _parse(argv):
     p.add_argument("--stiffness-scale", type=float, default=0.1, help="f_s of every contact (default 0.1)")
     p.add_argument("--dt", type=float, default=1e-5, help="fixed time step, s (default 1e-5)")
     p.add_argument("--seed", type=int, default=1, help="bed and block seed (default 1)")
-    p.add_argument("--contact-energy", default="depth", choices=("depth", "smooth", "volume"),
+    p.add_argument("--contact-energy", default="depth", choices=("depth", "smooth", "volume", "manifold"),
                    help="the polyhedra's contact energy of the impact (solver.contact_energy; default depth); "
                         "the bed is the one settled with depth, the same bed for every choice")
     p.add_argument("--no-sleep", action="store_true", help="integrate every body every step "

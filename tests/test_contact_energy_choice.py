@@ -33,9 +33,9 @@ def test_a_bad_contact_energy_names_the_key_the_value_and_the_allowed_ones(tmp_p
     path.write_text('[solver]\ncontact_energy = "volumes"\n')
     with pytest.raises(ConfigError) as err:
         rockfrag.load_scenario(path)
-    assert 'solver.contact_energy = "volumes": must be one of "depth", "smooth", "volume"' in str(err.value)
+    assert 'solver.contact_energy = "volumes": must be one of "depth", "smooth", "volume", "manifold"' in str(err.value)
     with pytest.raises(ValueError, match=r'solver.contact_energy: contact energy "Volume" is not allowed: '
-                                         r'must be one of "depth", "smooth", "volume"'):
+                                         r'must be one of "depth", "smooth", "volume", "manifold"'):
         rockfrag.Simulation(contact_energy="Volume")
 
 
@@ -83,7 +83,7 @@ def test_sweeps_group_beds_by_contact_energy_and_a_study_varies_it():
     text = str(err.value)
     assert "converge.vary[0].unit = 'd': solver.contact_energy is a choice of names" in text
     assert ("converge.vary[0].values = ['depth', 'volumes']: must be a list of at least two distinct values "
-            'of solver.contact_energy, one of "depth", "smooth", "volume"') in text
+            'of solver.contact_energy, one of "depth", "smooth", "volume", "manifold"') in text
 
 
 def test_rockfrag_converge_compares_contact_energies(tmp_path, capsys):

@@ -256,7 +256,7 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
         (``"part": "tiled"``). None (default): one deposition of the whole bed.
     contact_energy : str
         The polyhedra's contact energy the bed settles with (``solver.contact_energy``:
-        ``"depth"``, the default, ``"smooth"`` or ``"volume"``; use the one of the impact that
+        ``"depth"``, the default, ``"smooth"``, ``"volume"`` or ``"manifold"``; use the one of the impact that
         follows). It enters the inputs, and so the cache key, only when not ``"depth"``: the
         beds deposited before it could be chosen keep their keys.
 

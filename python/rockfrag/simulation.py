@@ -45,7 +45,7 @@ class Simulation:
         Safety factor c of the automatic step dt = c·sqrt(m_min / K_max) (only without ``dt``).
     contact_energy : str
         How two polyhedra's overlap and force are formed (``rockfrag_core::contact::ContactEnergy``):
-        ``"depth"`` (default), ``"smooth"`` or ``"volume"`` (docs/scenarios.md,
+        ``"depth"`` (default), ``"smooth"``, ``"volume"`` or ``"manifold"`` (docs/scenarios.md,
         ``solver.contact_energy``); another name is a ValueError naming the allowed ones.
     """
 

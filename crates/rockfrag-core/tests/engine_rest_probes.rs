@@ -112,18 +112,22 @@ fn face_on_a_face(seed: u64) -> World {
 }
 
 /// Run `make`'s world for `seeds` with the polyhedra's contact `energy`; each must end with
-/// `touching` contacts between bodies.
-fn probe(name: &str, make: fn(u64) -> World, touching: usize, energy: ContactEnergy, seeds: &[u64]) {
+/// `touching` contacts between bodies. Every seed is run and reported before the verdict.
+fn probe(name: &str, make: impl Fn(u64) -> World, touching: usize, energy: ContactEnergy, seeds: &[u64]) {
     let mut worst = (0.0f64, 0.0f64);
+    let mut not_touching = Vec::new();
     for &seed in seeds {
         let mut w = make(seed);
         w.set_narrow_phase(Box::new(ClipNarrowPhase { energy }));
         let r = hold(&mut w);
         report(&format!("{name} ({energy:?})"), seed, &w, r);
-        assert_eq!(body_contacts(&w), touching, "{name}, seed {seed}: not the probe's contacts");
+        if body_contacts(&w) != touching {
+            not_touching.push(seed);
+        }
         worst = (worst.0.max(r.0), worst.1.max(r.1));
     }
-    assert!(worst.0 <= 1e-4 && worst.1 <= 1e-5, "{name}: worst max speed {:.2e} m/s, worst |ΔE|/(m g d) {:.2e}", worst.0, worst.1);
+    assert!(not_touching.is_empty(), "{name} ({energy:?}), seeds {not_touching:?}: not the probe's {touching} contacts between bodies");
+    assert!(worst.0 <= 1e-4 && worst.1 <= 1e-5, "{name} ({energy:?}): worst max speed {:.2e} m/s, worst |ΔE|/(m g d) {:.2e}", worst.0, worst.1);
 }
 
 /// With the depth's energy, seed 3 moves at 2e-2 m/s and gains 2.5e-4 m g d (issue #13).
@@ -140,6 +144,35 @@ fn a_rock_on_a_fixed_rock_holds_still_with_the_volume_energy() {
 }
 
 #[test]
+fn a_rock_on_a_fixed_rock_holds_still_with_the_manifold() {
+    probe("rock on a fixed rock", rock_on_a_fixed_rock, 1, ContactEnergy::Manifold, &[1, 2, 3, 4, 5, 6]);
+}
+
+/// `make`'s world settled 3 s (damped) with `Smooth`.
+fn settled_with_smooth(make: fn(u64) -> World) -> impl Fn(u64) -> World {
+    move |seed| {
+        let mut w = make(seed);
+        w.set_narrow_phase(Box::new(ClipNarrowPhase { energy: ContactEnergy::Smooth }));
+        w.set_numerical_damping(10.0);
+        w.step((3.0 / w.dt()) as usize).unwrap();
+        w
+    }
+}
+
+/// The seeds that leave the probe's contact with the manifold have a rest pose, and the
+/// manifold holds it: settled where `Smooth` settles them, then probed with the manifold.
+#[test]
+fn where_smooth_settles_them_the_manifold_holds_them() {
+    probe("rock on a fixed rock, from Smooth's rest", settled_with_smooth(rock_on_a_fixed_rock), 1, ContactEnergy::Manifold, &[2, 4, 5]);
+    probe("two rocks leaning on each other, from Smooth's rest", settled_with_smooth(two_rocks_leaning_on_each_other), 1, ContactEnergy::Manifold, &[3, 4, 5]);
+}
+
+#[test]
+fn two_rocks_leaning_on_each_other_hold_still_with_the_manifold() {
+    probe("two rocks leaning on each other", two_rocks_leaning_on_each_other, 1, ContactEnergy::Manifold, &[1, 2, 3, 4, 5, 6]);
+}
+
+#[test]
 fn two_rocks_leaning_on_each_other_hold_still() {
     for energy in [ContactEnergy::Depth, ContactEnergy::Smooth] {
         probe("two rocks leaning on each other", two_rocks_leaning_on_each_other, 1, energy, &[1, 2, 3]);
@@ -148,14 +181,14 @@ fn two_rocks_leaning_on_each_other_hold_still() {
 
 #[test]
 fn an_edge_lying_on_a_face_holds_still() {
-    for energy in [ContactEnergy::Depth, ContactEnergy::Smooth, ContactEnergy::Volume] {
+    for energy in ContactEnergy::ALL {
         probe("edge on a face", edge_on_a_face, 2, energy, &[1, 2, 3]);
     }
 }
 
 #[test]
 fn a_face_on_a_face_holds_still() {
-    for energy in [ContactEnergy::Depth, ContactEnergy::Smooth, ContactEnergy::Volume] {
+    for energy in ContactEnergy::ALL {
         probe("face on a face", face_on_a_face, 1, energy, &[1, 2, 3]);
     }
 }
@@ -209,14 +242,53 @@ fn rocking(seed: u64, energy: ContactEnergy, on_a_wall: bool) -> Rocking {
 /// printed.
 #[test]
 fn a_rocking_rock_keeps_its_energy_with_the_smooth_and_volume_energies() {
-    let mut worst = [0.0f64; 4];
+    let mut worst = [0.0f64; 5];
     for seed in 1..=3 {
-        let runs = [rocking(seed, ContactEnergy::Smooth, true), rocking(seed, ContactEnergy::Depth, false), rocking(seed, ContactEnergy::Smooth, false), rocking(seed, ContactEnergy::Volume, false)];
+        let runs = [rocking(seed, ContactEnergy::Smooth, true), rocking(seed, ContactEnergy::Depth, false), rocking(seed, ContactEnergy::Smooth, false), rocking(seed, ContactEnergy::Volume, false), rocking(seed, ContactEnergy::Manifold, false)];
         for (w, r) in worst.iter_mut().zip(&runs) {
             *w = w.max(r.drift.abs());
         }
     }
-    println!("worst drift of m g d: wall {:.2e}, Depth {:.2e}, Smooth {:.2e}, Volume {:.2e}", worst[0], worst[1], worst[2], worst[3]);
+    println!("worst drift of m g d: wall {:.2e}, Depth {:.2e}, Smooth {:.2e}, Volume {:.2e}, Manifold {:.2e}", worst[0], worst[1], worst[2], worst[3], worst[4]);
     assert!(worst[2] <= 1e-6, "smooth energy: worst drift {:.2e} of m g d", worst[2]);
     assert!(worst[3] <= 1e-6, "volume energy: worst drift {:.2e} of m g d", worst[3]);
+    assert!(worst[4] <= 1e-6, "manifold: worst drift {:.2e} of m g d", worst[4]);
+}
+
+/// The kinetic energy left, as a fraction of the kick's, of a 0.2 m rock settled on a fixed
+/// block (ε = 0.38, μ = 0.59, 3 s damped), kicked to ω = (0.3, 0.15, 0) rad/s and run 0.5 s
+/// undamped: how strongly its rocking is damped by its landings.
+fn rocking_left(seed: u64, energy: ContactEnergy) -> f64 {
+    let (mut w, m) = world();
+    w.set_narrow_phase(Box::new(ClipNarrowPhase { energy }));
+    w.add_body(fixed(cuboid(1.0, 1.0, 0.4), m, Vec3::new(0.0, 0.0, -0.2), Rot3::IDENTITY)).unwrap();
+    let id = w.add_body(BodyDesc { orientation: random_orientation(seed), ..body(random_rock(seed, SIZE), m, Vec3::new(0.0, 0.0, 0.13), Vec3::ZERO) }).unwrap();
+    w.set_numerical_damping(10.0);
+    w.step((3.0 / w.dt()) as usize).unwrap();
+    w.set_numerical_damping(0.0);
+    w.set_velocity(id, Vec3::ZERO).unwrap();
+    w.set_angular_velocity(id, Vec3::new(0.3, 0.15, 0.0)).unwrap();
+    let kick = w.energy().kinetic();
+    w.step((0.5 / w.dt()) as usize).unwrap();
+    let left = w.energy().kinetic() / kick;
+    println!("kicked rock ({energy:?}), seed {seed}: kinetic energy left after 0.5 s {left:.2e} of the kick's");
+    left
+}
+
+/// A rocking rock loses its energy at its landings: with the manifold each landing edge or
+/// vertex is a loading of its own spring (Housner's rocking), so less than 1 % of the kick is
+/// left after 0.5 s (`Depth` and `Smooth` leave 1e-4 to 5e-3, `Volume` 0.05 to 0.24, whose one
+/// overlap hardly changes as the contact rolls: printed).
+#[test]
+fn a_kicked_rock_stops_rocking_with_the_manifold() {
+    let mut worst = 0.0f64;
+    for seed in 1..=3 {
+        for energy in ContactEnergy::ALL {
+            let left = rocking_left(seed, energy);
+            if energy == ContactEnergy::Manifold {
+                worst = worst.max(left);
+            }
+        }
+    }
+    assert!(worst < 1e-2, "manifold: {worst:.2e} of the kick's kinetic energy left");
 }

@@ -43,7 +43,7 @@ fn face_down_cube_with_friction_does_not_spin() {
 
 #[test]
 fn face_down_cube_on_a_fixed_block_rebounds_without_spin() {
-    for (energy, speed) in [ContactEnergy::Depth, ContactEnergy::Smooth, ContactEnergy::Volume].into_iter().flat_map(|e| [(e, 1.0), (e, 5.0), (e, 20.0)]) {
+    for (energy, speed) in ContactEnergy::ALL.into_iter().flat_map(|e| [(e, 1.0), (e, 5.0), (e, 20.0)]) {
         let mut w = awake_world(Vec3::ZERO);
         w.set_narrow_phase(Box::new(ClipNarrowPhase { energy }));
         let m = w.add_material(material(0.38, 0.0, 0.01)).unwrap();

@@ -39,7 +39,7 @@ fn momenta(w: &World) -> (Vec3, Vec3) {
 
 #[test]
 fn forces_are_equal_and_opposite_and_order_does_not_matter() {
-    for energy in [ContactEnergy::Depth, ContactEnergy::Smooth, ContactEnergy::Volume] {
+    for energy in ContactEnergy::ALL {
         equal_and_opposite(energy);
     }
 }
@@ -106,7 +106,7 @@ fn one_and_two_threads_give_bit_identical_states() {
             (w.positions().to_vec(), w.orientations().to_vec(), w.velocities().to_vec(), w.energy(), w.contacts().len())
         })
     };
-    for energy in [ContactEnergy::Depth, ContactEnergy::Smooth, ContactEnergy::Volume] {
+    for energy in ContactEnergy::ALL {
         let (a, b) = (run(1, energy), run(2, energy));
         println!("{energy:?}: 300 rocks, 400 steps: {} contacts, energy {:?}", a.4, a.3);
         assert!(a.4 > 30, "the test must exercise contacts");

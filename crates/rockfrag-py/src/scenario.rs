@@ -210,7 +210,7 @@ fn deposit_dict<'py>(py: Python<'py>, deposit: &Deposit) -> PyResult<Bound<'py, 
 /// Deposit a rock bed (spec §1.2) and return it as a dict of arrays: vertices (list of (n_i, 3)
 /// body-frame arrays), positions (N, 3), orientations (N, 4) as (w, x, y, z), height,
 /// packing_fraction, stages (list of dicts), held; `contact_energy` names the polyhedra's contact
-/// energy ("depth", "smooth" or "volume"). The GIL is released while the engine runs;
+/// energy ("depth", "smooth", "volume" or "manifold"). The GIL is released while the engine runs;
 /// `progress(dict)` is called every `check_every` steps and Ctrl-C aborts.
 #[pyfunction]
 #[pyo3(signature = (count, particle_size, length, width, material, wall_material, gravity, seed, rock_params, settings, progress = None, contact_energy = "depth"))]

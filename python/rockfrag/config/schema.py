@@ -258,9 +258,11 @@ KEYS: tuple[Key, ...] = (
         "points' weighted centre (not conservative: resting rocks can creep); \"smooth\", the smooth "
         "maximum of the clipped depths; \"volume\", the thickness of the rocks' intersection pushed as "
         "the exact gradient of its energy, with a twisting friction (conservative, but its rocking is "
-        "barely damped; its narrow phase costs 5 to 9 times depth's, bench/RESULTS.md). "
+        "barely damped; its narrow phase costs 5 to 9 times depth's, bench/RESULTS.md); \"manifold\", "
+        "each clipped point below the reference face with its own Walton–Braun history and an area "
+        "weight (a face pressed flat is one spring; a landing edge of a rocking rock is a loading). "
         "The bed is deposited with it too (it enters the bed cache's key when not \"depth\")",
-        choices=("depth", "smooth", "volume"), recorded_when_given=True),
+        choices=("depth", "smooth", "volume", "manifold"), recorded_when_given=True),
     Key("solver", "max_time", float, 0.5, "s", "simulated time after which the run stops "
         "(end_reason max_time)", POSITIVE),
     Key("solver", "rest_speed", float, 0.05, "m/s", "the block and its large fragments are at rest "

@@ -1,24 +1,46 @@
 //! Sutherland–Hodgman clipping of a small convex polygon by half-spaces, in fixed-size stack
 //! buffers (no allocation in the narrow phase): two buffers, each clip reads one and writes the
-//! other, so no points are copied. Hand-written: parry's clipping works on its own polygon
+//! other, so no points are copied. The points are positions ([`Vec3`]) or anything that knows
+//! its position and how a crossing is made ([`ClipPoint`]: the contact manifold's points carry
+//! the lines they lie on, `manifold`). Hand-written: parry's clipping works on its own polygon
 //! types with heap vectors.
 use crate::math::Vec3;
+
+/// A polygon's point: its position, and the point where an edge crosses a clipping plane.
+pub trait ClipPoint: Copy + Default {
+    /// Its position.
+    fn position(&self) -> Vec3;
+    /// The point at fraction `t` from `p` to `q` on the polygon's edge from `p` to `q`, where
+    /// it crosses the clipping plane labelled `plane`: leaving the kept side if `leaving`,
+    /// else entering it.
+    fn crossing(p: &Self, q: &Self, t: f64, plane: u16, leaving: bool) -> Self;
+}
+
+impl ClipPoint for Vec3 {
+    fn position(&self) -> Vec3 {
+        *self
+    }
+
+    fn crossing(p: &Vec3, q: &Vec3, t: f64, _plane: u16, _leaving: bool) -> Vec3 {
+        *p + (*q - *p) * t
+    }
+}
 
 /// Largest polygon handled; larger inputs are reported as `None` by the caller's fallback.
 pub const MAX_POLYGON: usize = 64;
 
 /// A polygon of at most [`MAX_POLYGON`] points on the stack.
-pub struct Polygon {
+pub struct Polygon<P: ClipPoint = Vec3> {
     /// The points are `buffers[current][..len]`; the other buffer receives the next clip.
-    buffers: [[Vec3; MAX_POLYGON]; 2],
+    buffers: [[P; MAX_POLYGON]; 2],
     current: usize,
     len: usize,
 }
 
-impl Polygon {
+impl<P: ClipPoint> Polygon<P> {
     /// An empty polygon.
     pub fn new() -> Self {
-        Polygon { buffers: [[Vec3::ZERO; MAX_POLYGON]; 2], current: 0, len: 0 }
+        Polygon { buffers: [[P::default(); MAX_POLYGON]; 2], current: 0, len: 0 }
     }
 
     /// Remove every point.
@@ -27,7 +49,7 @@ impl Polygon {
     }
 
     /// Append a point; false if full.
-    pub fn push(&mut self, p: Vec3) -> bool {
+    pub fn push(&mut self, p: P) -> bool {
         if self.len == MAX_POLYGON {
             return false;
         }
@@ -37,16 +59,21 @@ impl Polygon {
     }
 
     /// The points.
-    pub fn points(&self) -> &[Vec3] {
+    pub fn points(&self) -> &[P] {
         &self.buffers[self.current][..self.len]
     }
 
     /// Keep the part with `normal · x ≤ offset`; false if the result would overflow.
     pub fn clip(&mut self, normal: Vec3, offset: f64) -> bool {
+        self.clip_by(normal, offset, 0)
+    }
+
+    /// [`Polygon::clip`] by the plane labelled `plane` (handed to the crossings it makes).
+    pub fn clip_by(&mut self, normal: Vec3, offset: f64, plane: u16) -> bool {
         // A plane that cuts nothing or everything: no copy (the same points as the loop).
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for p in self.points() {
-            let d = normal.dot(*p) - offset;
+            let d = normal.dot(p.position()) - offset;
             (lo, hi) = (lo.min(d), hi.max(d));
         }
         if hi <= 0.0 {
@@ -59,7 +86,7 @@ impl Polygon {
         let [first, second] = &mut self.buffers;
         let (pts, out) = if self.current == 0 { (&first[..self.len], second) } else { (&second[..self.len], first) };
         let mut len = 0;
-        let mut push = |p: Vec3| {
+        let mut push = |p: P| {
             if len == MAX_POLYGON {
                 return false;
             }
@@ -69,11 +96,11 @@ impl Polygon {
         };
         for (k, &p) in pts.iter().enumerate() {
             let q = pts[(k + 1) % pts.len()];
-            let (dp, dq) = (normal.dot(p) - offset, normal.dot(q) - offset);
+            let (dp, dq) = (normal.dot(p.position()) - offset, normal.dot(q.position()) - offset);
             if dp <= 0.0 && !push(p) {
                 return false;
             }
-            if (dp < 0.0) != (dq < 0.0) && dp != dq && (dp > 0.0 || dq > 0.0) && !push(p + (q - p) * (dp / (dp - dq))) {
+            if (dp < 0.0) != (dq < 0.0) && dp != dq && (dp > 0.0 || dq > 0.0) && !push(P::crossing(&p, &q, dp / (dp - dq), plane, dp <= 0.0)) {
                 return false;
             }
         }
@@ -83,7 +110,7 @@ impl Polygon {
     }
 }
 
-impl Default for Polygon {
+impl<P: ClipPoint> Default for Polygon<P> {
     fn default() -> Self {
         Self::new()
     }

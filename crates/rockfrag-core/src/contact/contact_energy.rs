@@ -64,6 +64,10 @@
 //!   `Depth`'s and `Smooth`'s (Walton–Braun's hysteresis acts on the one δ of Ω, which changes
 //!   little while the patch rolls from edge to edge), so rocks roll off a rock and leaning
 //!   rocks part where the others hold (bench/RESULTS.md, issue #13).
+//! - `Manifold`: the clipped points below the reference face, each with its own Walton–Braun
+//!   history and an area weight (Σ w = 1), pushing along the reference face's normal
+//!   ([`super::manifold`], where the formula, its sources and its limits are): a face pressed
+//!   flat is the spec's one spring, a landing edge of a rocking rock is a loading.
 use super::contact_geometry::{ContactGeometry, Placed};
 use super::contact_point::Clipped;
 use super::overlap_volume::overlap;
@@ -94,11 +98,14 @@ pub enum ContactEnergy {
     /// U(δ) at the intersection's centroid with its couple (module doc): conservative through
     /// every change of the touching features.
     Volume,
+    /// Each clipped point below the reference face with its own Walton–Braun history and
+    /// area weight (module doc, [`super::manifold`]).
+    Manifold,
 }
 
 impl ContactEnergy {
     /// Every contact energy, in declaration order.
-    pub const ALL: [ContactEnergy; 3] = [ContactEnergy::Depth, ContactEnergy::Smooth, ContactEnergy::Volume];
+    pub const ALL: [ContactEnergy; 4] = [ContactEnergy::Depth, ContactEnergy::Smooth, ContactEnergy::Volume, ContactEnergy::Manifold];
 
     /// Its name in scenario files (`solver.contact_energy`).
     pub fn name(self) -> &'static str {
@@ -106,6 +113,7 @@ impl ContactEnergy {
             ContactEnergy::Depth => "depth",
             ContactEnergy::Smooth => "smooth",
             ContactEnergy::Volume => "volume",
+            ContactEnergy::Manifold => "manifold",
         }
     }
 
@@ -132,7 +140,7 @@ impl ContactEnergy {
                     ContactGeometry { overlap: SMOOTH_CAP * depth.overlap, force_factor: SMOOTH_CAP, ..depth }
                 }
             }
-            (_, None) | (ContactEnergy::Volume, _) => depth,
+            (_, None) | (ContactEnergy::Volume | ContactEnergy::Manifold, _) => depth,
         }
     }
 }
@@ -160,6 +168,6 @@ mod tests {
             assert_eq!(ContactEnergy::from_name(e.name()), Ok(e));
         }
         let err = ContactEnergy::from_name("Volume").unwrap_err();
-        assert_eq!(err, "contact energy \"Volume\" is not allowed: must be one of \"depth\", \"smooth\", \"volume\"");
+        assert_eq!(err, "contact energy \"Volume\" is not allowed: must be one of \"depth\", \"smooth\", \"volume\", \"manifold\"");
     }
 }

@@ -13,7 +13,7 @@
 //! normal), or `None` when no clipped point lies below the reference plane (an edge crossing
 //! an edge; then the facet's witness point is used). The reference face is chosen by
 //! alignment, not by argument order, so swapping a and b gives the same point.
-use super::clip::Polygon;
+use super::clip::{ClipPoint, Polygon};
 use super::contact_geometry::Placed;
 use super::kept_faces::{FaceChoice, FaceLoop, KeptFaces, ShapeFace};
 use super::kept_scans::AlignedFace;
@@ -44,6 +44,99 @@ pub struct Clipped {
 /// looked up through `aligned` (a's with the normal, b's against it): the incident face is the
 /// other body's. The two faces' data are taken from `kept` when it holds them.
 pub fn clipped_centre(a: Placed, b: Placed, normal: Vec3, face: Option<(bool, usize)>, aligned: &mut [AlignedFace; 2], kept: &mut KeptFaces) -> Option<Clipped> {
+    with_faces(a, b, normal, face, aligned, kept, Centre)
+}
+
+/// The reference face (its body, outward normal and plane offset in its body's frame, its
+/// loop) and the incident face (its body and loop) of a touching pair, chosen as the module
+/// doc says.
+pub struct Faces<'a, R: FaceLoop, I: FaceLoop> {
+    /// The reference face's body.
+    pub reference: Placed<'a>,
+    /// The reference face's outward normal, in its body's frame.
+    pub normal: Vec3,
+    /// The reference face's plane offset, in its body's frame.
+    pub offset: f64,
+    /// The reference face's loop.
+    pub reference_loop: &'a R,
+    /// The incident face's body.
+    pub incident: Placed<'a>,
+    /// The incident face's loop.
+    pub incident_loop: &'a I,
+    /// 1 if the reference face is a's, −1 if b's: the world normal from a to b is
+    /// `sign · reference.orientation · normal`.
+    pub sign: f64,
+    /// Which faces these are.
+    pub choice: FaceChoice,
+}
+
+/// The label of the reference face's side plane k in [`Faces::clip_into`]'s clips (the
+/// incident loop's edge k, from its vertex k to k + 1, is labelled k).
+pub const SIDE_LABEL: u16 = 0x100;
+
+impl<R: FaceLoop, I: FaceLoop> Faces<'_, R, I> {
+    /// `polygon` := the incident face, in the reference body's frame (its vertex k made by
+    /// `vertex(k, position)`), clipped by the reference face's side planes (labelled
+    /// [`SIDE_LABEL`] + k); false if it overflows. The clipping is done in the reference
+    /// body's frame: the incident loop is moved into it once and the side planes are the
+    /// reference loop's own.
+    pub fn clip_into<P: ClipPoint>(&self, polygon: &mut Polygon<P>, vertex: impl Fn(usize, Vec3) -> P) -> bool {
+        polygon.clear();
+        let (rotation, shift) = self.incident_frame();
+        for k in 0..self.incident_loop.vertex_count() {
+            if !polygon.push(vertex(k, rotation * self.incident_loop.vertex(k) + shift)) {
+                return false;
+            }
+        }
+        let centre = self.reference_centre();
+        for k in 0..self.reference_loop.vertex_count() {
+            let (side, offset) = self.side(k, centre);
+            if !polygon.clip_by(side, offset, SIDE_LABEL + k as u16) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The rotation and shift that take the incident body's frame into the reference body's.
+    pub fn incident_frame(&self) -> (Mat3, Vec3) {
+        let to_reference = self.reference.orientation.inverse();
+        (Mat3::from_quat(to_reference * self.incident.orientation), to_reference * (self.incident.position - self.reference.position))
+    }
+
+    /// The mean of the reference loop's vertices.
+    pub fn reference_centre(&self) -> Vec3 {
+        let count = self.reference_loop.vertex_count();
+        (0..count).map(|k| self.reference_loop.vertex(k)).fold(Vec3::ZERO, |s, p| s + p) / count as f64
+    }
+
+    /// The reference face's side plane k (through its edge from vertex k to k + 1, `centre`
+    /// its [`Faces::reference_centre`]): the unit outward normal and offset, reference frame.
+    pub fn side(&self, k: usize, centre: Vec3) -> (Vec3, f64) {
+        let count = self.reference_loop.vertex_count();
+        let p = self.reference_loop.vertex(k);
+        let q = self.reference_loop.vertex((k + 1) % count);
+        let mut side = (q - p).cross(self.normal);
+        if side.dot(centre - p) > 0.0 {
+            side = -side;
+        }
+        let side = side.normalize_or_zero();
+        (side, side.dot(p))
+    }
+}
+
+/// What is computed from a pair's [`Faces`] (generic over the two loops' kinds: kept by value
+/// or read from the shapes).
+pub trait OnFaces {
+    /// The result.
+    type Out;
+    /// The result for `faces`.
+    fn on<R: FaceLoop, I: FaceLoop>(self, faces: Faces<R, I>) -> Self::Out;
+}
+
+/// `on` run on the reference and incident faces of a and b for `normal` (see
+/// [`clipped_centre`] for `face`, `aligned` and `kept`).
+pub fn with_faces<F: OnFaces>(a: Placed, b: Placed, normal: Vec3, face: Option<(bool, usize)>, aligned: &mut [AlignedFace; 2], kept: &mut KeptFaces, on: F) -> F::Out {
     let [kept_a, kept_b] = aligned;
     let mut best_a = || a.shape.most_aligned_face_kept(a.orientation.inverse() * normal, kept_a);
     let mut best_b = || b.shape.most_aligned_face_kept(b.orientation.inverse() * -normal, kept_b);
@@ -58,45 +151,30 @@ pub fn clipped_centre(a: Placed, b: Placed, normal: Vec3, face: Option<(bool, us
     let (reference, incident) = if reference_is_a { (a, b) } else { (b, a) };
     let choice = FaceChoice { reference_is_a, reference: ref_face as u32, incident: inc_face as u32 };
     let sign = if reference_is_a { 1.0 } else { -1.0 };
-    POLYGON.with_borrow_mut(|polygon| match kept.get(choice, reference.shape, incident.shape) {
-        Some((n, offset, ref_loop, inc_loop)) => clip_and_weigh(polygon, reference, n, offset, ref_loop, incident, inc_loop, sign),
+    match kept.get(choice, reference.shape, incident.shape) {
+        Some((normal, offset, reference_loop, incident_loop)) => on.on(Faces { reference, normal, offset, reference_loop, incident, incident_loop, sign, choice }),
         None => {
-            let faces = (ShapeFace { shape: reference.shape, face: ref_face }, ShapeFace { shape: incident.shape, face: inc_face });
-            let (n, offset) = (reference.shape.face_normals[ref_face], reference.shape.face_offsets[ref_face]);
-            clip_and_weigh(polygon, reference, n, offset, &faces.0, incident, &faces.1, sign)
+            let (reference_loop, incident_loop) = (ShapeFace { shape: reference.shape, face: ref_face }, ShapeFace { shape: incident.shape, face: inc_face });
+            let (normal, offset) = (reference.shape.face_normals[ref_face], reference.shape.face_offsets[ref_face]);
+            on.on(Faces { reference, normal, offset, reference_loop: &reference_loop, incident, incident_loop: &incident_loop, sign, choice })
         }
-    })
+    }
 }
 
-/// The weighted centre of the incident face `inc_loop` clipped by the reference face
-/// `ref_loop` with outward normal `n` and plane offset `offset` (see `clipped_centre`; each
-/// in its body's frame), in `polygon`. The clipping is done in the reference body's frame:
-/// the incident loop is moved into it once, the side planes are the reference loop's own, and
-/// only the centre is moved back to the world.
-fn clip_and_weigh(polygon: &mut Polygon, reference: Placed, n: Vec3, offset: f64, ref_loop: &impl FaceLoop, incident: Placed, inc_loop: &impl FaceLoop, sign: f64) -> Option<Clipped> {
-    polygon.clear();
-    let to_reference = reference.orientation.inverse();
-    let rotation = Mat3::from_quat(to_reference * incident.orientation);
-    let shift = to_reference * (incident.position - reference.position);
-    for k in 0..inc_loop.vertex_count() {
-        if !polygon.push(rotation * inc_loop.vertex(k) + shift) {
-            return None;
-        }
+/// The weighted centre of the clipped incident face (see `clipped_centre`).
+struct Centre;
+
+impl OnFaces for Centre {
+    type Out = Option<Clipped>;
+
+    fn on<R: FaceLoop, I: FaceLoop>(self, faces: Faces<R, I>) -> Option<Clipped> {
+        POLYGON.with_borrow_mut(|polygon| {
+            if !faces.clip_into(polygon, |_, x| x) {
+                return None;
+            }
+            let (n, offset) = (faces.normal, faces.offset);
+            let m = SmoothMax::of(polygon.points(), |p| offset - n.dot(p))?;
+            Some(Clipped { point: faces.reference.to_world(m.centroid() + n * m.half_depth()), smooth: m, normal: faces.reference.orientation * n * faces.sign })
+        })
     }
-    let count = ref_loop.vertex_count();
-    let centre = (0..count).map(|k| ref_loop.vertex(k)).fold(Vec3::ZERO, |s, p| s + p) / count as f64;
-    for k in 0..count {
-        let p = ref_loop.vertex(k);
-        let q = ref_loop.vertex((k + 1) % count);
-        let mut side = (q - p).cross(n);
-        if side.dot(centre - p) > 0.0 {
-            side = -side;
-        }
-        let side = side.normalize_or_zero();
-        if !polygon.clip(side, side.dot(p)) {
-            return None;
-        }
-    }
-    let m = SmoothMax::of(polygon.points(), |p| offset - n.dot(p))?;
-    Some(Clipped { point: reference.to_world(m.centroid() + n * m.half_depth()), smooth: m, normal: reference.orientation * n * sign })
 }

@@ -7,8 +7,8 @@
 //!   `clip`;
 //! - the facets of a polyhedron pair and their stages: `facet`, `facet_rates`,
 //!   `feature_walk`, `kept_facet`, `separating_axis`, `gjk_epa`;
-//! - the contact point and the overlap handed to the laws: `contact_point`, `overlap_volume`,
-//!   `contact_energy`;
+//! - the contact point and the overlap handed to the laws: `contact_point`, `manifold`,
+//!   `overlap_volume`, `contact_energy`;
 //! - a pair's cache and the dispatchers: `pair_cache`, `polyhedron_contact`, `plane_contact`,
 //!   `narrow_phase`;
 //! - candidate pairs and their state: `broad_phase`, `history`;
@@ -26,6 +26,7 @@ pub mod history;
 pub mod kept_faces;
 pub mod kept_facet;
 pub mod kept_scans;
+pub mod manifold;
 pub mod narrow_phase;
 pub mod normal_law;
 pub mod overlap_volume;

@@ -1,11 +1,13 @@
 //! What the narrow phase keeps of a body pair between steps: the cached axis and clearance,
 //! the facet of the feature walk, the kept facet with its certificate, the kept faces of the
-//! contact point and the kept support vertices of the separating-axis test. Each stage of
+//! contact point, the kept support vertices of the separating-axis test and the contact
+//! manifold's points with their histories (which the contact laws update). Each stage of
 //! `polyhedron_contact` reads and writes its part.
 use super::facet::Feature;
 use super::kept_faces::KeptFaces;
 use super::kept_facet::KeptFacet;
 use super::kept_scans::{AlignedFace, KeptSupport};
+use super::manifold::Manifold;
 use crate::math::Vec3;
 
 /// Per-pair data a narrow phase keeps between steps.
@@ -36,4 +38,6 @@ pub struct PairCache {
     pub faces: KeptFaces,
     /// The support vertices of a and b along the cached axis, kept while the pair is apart.
     pub supports: [KeptSupport; 2],
+    /// The contact manifold's points and their histories (`ContactEnergy::Manifold`).
+    pub manifold: Manifold,
 }

@@ -21,8 +21,9 @@
 //!    settles on, if it separates them (then 1 tests them next), else the axis.
 //! 5. Contact point ([`super::contact_point`]): the reference and incident faces of the normal,
 //!    clipped, their points weighted towards the deepest.
-//! 6. Overlap and force ([`super::contact_energy`]): δ at the point, or the smooth maximum of
-//!    the clipped depths, as the narrow phase's `ContactEnergy` says.
+//! 6. Overlap and force ([`super::contact_energy`]): δ at the point, the smooth maximum of
+//!    the clipped depths, the intersection's thickness or the contact manifold
+//!    ([`super::manifold`]), as the narrow phase's `ContactEnergy` says.
 //!
 //! The reference face is chosen by alignment, not by argument order, so swapping a and b gives
 //! the same overlap and point and the opposite normal.
@@ -32,6 +33,7 @@ use super::contact_point::clipped_centre;
 use super::facet::{Facet, Feature, PairFrame};
 use super::gjk_epa::{gjk_epa, EPA_AGREEMENT};
 use super::kept_facet::KeptFacet;
+use super::manifold::manifold_contact;
 use super::pair_cache::PairCache;
 use super::separating_axis::{gap_along, gap_along_kept};
 use crate::math::{Mat3, Pose3, Vec3};
@@ -91,13 +93,9 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache, energy: C
             match frame.walk(Feature::Unknown, None, n1) {
                 Some((facet, survey)) if (facet.overlap - overlap).abs() <= EPA_AGREEMENT => facet_contact(a, b, &frame, facet, Some(&KeptFacet::new(&frame, &facet, &survey)), cache, energy),
                 _ => {
-                    let witness_mid = pose_a * ((p1 + p2) * 0.5);
                     cache.touching = true;
-                    if energy == ContactEnergy::Volume {
-                        return volume_contact(a, b, normal, witness_mid);
-                    }
-                    let depth = ContactGeometry { normal, overlap, point: witness_mid, force_factor: 1.0, couple: Vec3::ZERO, twist_radius: 0.0 };
-                    Some(energy.contact(clipped_centre(a, b, normal, None, &mut cache.aligned, &mut cache.faces), depth))
+                    let depth = ContactGeometry { normal, overlap, point: pose_a * ((p1 + p2) * 0.5), force_factor: 1.0, couple: Vec3::ZERO, twist_radius: 0.0 };
+                    overlap_and_force(a, b, depth, None, cache, energy)
                 }
             }
         }
@@ -138,13 +136,18 @@ fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: Op
         Feature::FaceB(g) => Some((false, g as usize)),
         _ => None,
     };
-    // Stages 5 and 6: the contact point, the overlap and the force.
-    let witness_mid = a.to_world(cache.kept.witness_mid(frame, &facet));
-    if energy == ContactEnergy::Volume {
-        return volume_contact(a, b, normal, witness_mid);
+    let depth = ContactGeometry { normal, overlap: facet.overlap, point: a.to_world(cache.kept.witness_mid(frame, &facet)), force_factor: 1.0, couple: Vec3::ZERO, twist_radius: 0.0 };
+    overlap_and_force(a, b, depth, face, cache, energy)
+}
+
+/// Stages 5 and 6 of a touching pair: the contact point, the overlap and the force, from the
+/// facet's `depth` (δ along its axis at its witness midpoint) and its face `face` if any.
+fn overlap_and_force(a: Placed, b: Placed, depth: ContactGeometry, face: Option<(bool, usize)>, cache: &mut PairCache, energy: ContactEnergy) -> Option<ContactGeometry> {
+    match energy {
+        ContactEnergy::Volume => volume_contact(a, b, depth.normal, depth.point),
+        ContactEnergy::Manifold => Some(manifold_contact(a, b, depth, face, &mut cache.aligned, &mut cache.faces, &mut cache.manifold)),
+        _ => Some(energy.contact(clipped_centre(a, b, depth.normal, face, &mut cache.aligned, &mut cache.faces), depth)),
     }
-    let depth = ContactGeometry { normal, overlap: facet.overlap, point: witness_mid, force_factor: 1.0, couple: Vec3::ZERO, twist_radius: 0.0 };
-    Some(energy.contact(clipped_centre(a, b, normal, face, &mut cache.aligned, &mut cache.faces), depth))
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@ use super::error::EngineError;
 use super::parallel::{each_light_mut, each_mut, each_mut2, each_mut3};
 use super::world::{EnergyPartition, World};
 use crate::contact::history::{Contactee, PairGate, PairState};
+use crate::contact::manifold::Manifold;
 use crate::contact::{NarrowPhase, PairCache, Placed};
 use crate::contact::normal_law::walton_braun;
 use crate::contact::pair_law::{pair_law, particle_stiffness, PairLaw};
@@ -72,23 +73,43 @@ fn point_velocity(b: &Bodies, i: usize, point: Vec3) -> Vec3 {
     b.velocities[i] + b.angular_velocities[i].cross(point - b.positions[i])
 }
 
-/// Contact laws for one pair: normal (Walton–Braun), tangential (Coulomb spring), loading work.
-fn apply_laws(cx: &LawContext, p: &mut PairState) {
+/// The normal part of a pair's contact laws for one step: the normal force F (N) at `point`,
+/// the law's own force F(δ) (N), the elastic and dissipated energies of the step (J) and the
+/// loading work done in it (J).
+struct NormalPart {
+    force: f64,
+    /// The force on b (N) and its moment about `point` beyond its lever arm (N m).
+    push: Vec3,
+    couple: Vec3,
+    law_force: f64,
+    point: Vec3,
+    elastic: f64,
+    dissipated: f64,
+    loading_work: f64,
+}
+
+/// Contact laws for one pair: normal (Walton–Braun, one spring or one per point of the
+/// pair's contact `manifold` when it has points), tangential (Coulomb spring), loading work.
+fn apply_laws(cx: &LawContext, p: &mut PairState, manifold: Option<&mut Manifold>) {
     let Some(g) = p.geometry else {
         if !p.is_open() {
             p.open();
         }
+        if let Some(m) = manifold {
+            m.clear();
+        }
         return;
     };
+    let manifold = manifold.filter(|m| !m.is_empty());
     let b = cx.bodies;
     let (ia, ib) = (p.ia, p.ib);
     let mat_a = &cx.materials[b.materials[ia]];
     let k_a = b.stiffnesses[ia];
-    let (mat_b, k_b, v_b) = match p.b {
-        Contactee::Body(_) => (&cx.materials[b.materials[ib]], b.stiffnesses[ib], point_velocity(b, ib, g.point)),
+    let (mat_b, k_b) = match p.b {
+        Contactee::Body(_) => (&cx.materials[b.materials[ib]], b.stiffnesses[ib]),
         Contactee::Wall(w) => {
             let m = &cx.materials[cx.walls[w].material];
-            (m, particle_stiffness(m, b.sizes[ia]), Vec3::ZERO)
+            (m, particle_stiffness(m, b.sizes[ia]))
         }
     };
     let law = pair_law(k_a, k_b, mat_a, mat_b, cx.tangential_ratio);
@@ -96,20 +117,38 @@ fn apply_laws(cx: &LawContext, p: &mut PairState) {
     // with: as if loaded to it (no hysteresis booked, no loading work for the body), the
     // spring's energy booked under `restructured` instead of being created from nothing.
     let adopt = p.is_open() && (b.newborn[ia] || matches!(p.b, Contactee::Body(_)) && b.newborn[ib]);
-    if adopt {
-        p.normal_history.max_overlap = g.overlap;
-        p.last_overlap = g.overlap;
-        if cx.charge_newborns {
-            // The work ∫ K_nl δ dδ of loading the spring to the birth overlap.
-            p.loading_work = 0.5 * law.normal.loading * g.overlap * g.overlap;
+    let normal = match manifold {
+        Some(m) => {
+            if adopt {
+                // As below, for each point.
+                let loaded = m.adopt();
+                p.loading_work = if cx.charge_newborns { 0.5 * law.normal.loading * loaded } else { 0.0 };
+            }
+            let r = m.respond(&law.normal);
+            NormalPart { force: r.force, push: r.push, couple: r.couple, law_force: r.force, point: r.point, elastic: r.elastic_energy, dissipated: r.dissipated, loading_work: r.loading_work }
         }
-    }
-    let normal = walton_braun(&law.normal, g.overlap, &mut p.normal_history);
-    if g.overlap > p.last_overlap {
-        p.loading_work += 0.5 * (normal.force + p.law_force) * (g.overlap - p.last_overlap);
-    }
-    let normal_force = normal.force * g.force_factor;
-    let relative = point_velocity(b, ia, g.point) - v_b;
+        None => {
+            if adopt {
+                p.normal_history.max_overlap = g.overlap;
+                p.last_overlap = g.overlap;
+                if cx.charge_newborns {
+                    // The work ∫ K_nl δ dδ of loading the spring to the birth overlap.
+                    p.loading_work = 0.5 * law.normal.loading * g.overlap * g.overlap;
+                }
+            }
+            let r = walton_braun(&law.normal, g.overlap, &mut p.normal_history);
+            let work = if g.overlap > p.last_overlap { 0.5 * (r.force + p.law_force) * (g.overlap - p.last_overlap) } else { 0.0 };
+            let force = r.force * g.force_factor;
+            NormalPart { force, push: g.normal * force, couple: g.couple * force, law_force: r.force, point: g.point, elastic: r.elastic_energy, dissipated: r.dissipated, loading_work: work }
+        }
+    };
+    p.loading_work += normal.loading_work;
+    let (normal_force, point) = (normal.force, normal.point);
+    let v_b = match p.b {
+        Contactee::Body(_) => point_velocity(b, ib, point),
+        Contactee::Wall(_) => Vec3::ZERO,
+    };
+    let relative = point_velocity(b, ia, point) - v_b;
     // The tangential spring; with a patch radius (the overlap-volume contact) it and the
     // twisting spring under one limit (`twisting_law`), its torque `twisting`.
     let (tangential, twisting) = if g.twist_radius > 0.0 {
@@ -120,23 +159,23 @@ fn apply_laws(cx: &LawContext, p: &mut PairState) {
     } else {
         (coulomb_spring(law.tangential, law.friction, normal_force, g.normal, relative * cx.dt, &mut p.spring), None)
     };
-    p.law_force = normal.force;
+    p.law_force = normal.law_force;
     p.normal_force = normal_force;
     p.last_overlap = g.overlap;
     (p.share_a, p.share_b) = match cx.partition {
         EnergyPartition::Compliance => (law.share_a, 1.0 - law.share_a),
         EnergyPartition::Full => (1.0, 1.0),
     };
-    p.elastic = normal.elastic_energy + tangential.elastic_energy;
+    p.elastic = normal.elastic + tangential.elastic_energy;
     p.adopted = if adopt { p.elastic } else { 0.0 };
     p.dissipated_normal = normal.dissipated;
     p.dissipated_friction = tangential.dissipated;
     let damping = contact_damping(cx, p, &law, normal_force, g.normal, relative);
     p.dissipated_damping = -damping.dot(relative) * cx.dt;
-    p.force_a = -g.normal * normal_force + tangential.force + damping;
-    p.torque_a = (g.point - b.positions[ia]).cross(p.force_a) - g.couple * normal_force;
+    p.force_a = -normal.push + tangential.force + damping;
+    p.torque_a = (point - b.positions[ia]).cross(p.force_a) - normal.couple;
     p.torque_b = match p.b {
-        Contactee::Body(_) => (g.point - b.positions[ib]).cross(-p.force_a) + g.couple * normal_force,
+        Contactee::Body(_) => (point - b.positions[ib]).cross(-p.force_a) + normal.couple,
         Contactee::Wall(_) => Vec3::ZERO,
     };
     if let Some(t) = twisting {
@@ -196,14 +235,14 @@ impl World {
         });
         let t1 = Instant::now();
         let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, charge_newborns: self.charge_newborns, dt, contact_damping: self.contact_damping };
-        each_mut2(&mut self.pairs.states, &mut self.gates, |_, p, gate| {
+        each_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, p, gate, cache| {
             if gate.evaluated {
-                apply_laws(&cx, p);
+                apply_laws(&cx, p, Some(&mut cache.manifold));
             }
         });
         each_mut(&mut self.wall_pairs.states, |_, p| {
             if active(cx.bodies, p) {
-                apply_laws(&cx, p);
+                apply_laws(&cx, p, None);
             }
         });
         self.accumulate();
