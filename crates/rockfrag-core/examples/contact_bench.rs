@@ -17,7 +17,7 @@ fn main() {
     let args: Vec<f64> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
     let (poses, calls, depth) = (args.first().map_or(20, |&x| x as u64), args.get(1).map_or(200, |&x| x as usize), args.get(2).copied().unwrap_or(1e-5));
     let params = RockParams::default();
-    for energy in [ContactEnergy::Depth, ContactEnergy::Smooth, ContactEnergy::Volume] {
+    for energy in ContactEnergy::ALL {
         let narrow = ClipNarrowPhase { energy };
         let (mut total, mut worst, mut touching, mut overlap) = (0.0, 0.0f64, 0, 0.0f64);
         for k in 0..poses {

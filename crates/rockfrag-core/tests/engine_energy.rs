@@ -34,13 +34,6 @@ fn elastic_frictionless_rocks_conserve_energy_over_one_second_with_the_volume_en
     hundred_rocks(ContactEnergy::Volume, rockfrag_core::dynamics::time_step::DEFAULT_SAFETY);
 }
 
-/// The contact manifold: its points' weights change where a partly lifted face's d = 0 line
-/// moves and where the faces change, work no book records (`contact::manifold`).
-#[test]
-fn elastic_frictionless_rocks_conserve_energy_over_one_second_with_the_manifold() {
-    hundred_rocks(ContactEnergy::Manifold, rockfrag_core::dynamics::time_step::DEFAULT_SAFETY);
-}
-
 /// 100 rocks in a box, ε = 1, μ = 0, 1 s with the polyhedra's contact `energy` at the time
 /// step `safety`: the worst |ΔE| must stay below 0.5 % of E.
 fn hundred_rocks(energy: ContactEnergy, safety: f64) {

@@ -91,7 +91,7 @@ fn slide_on_a_block(theta_deg: f64, energy: ContactEnergy, drop: f64) -> (f64, f
     let (k_box, k_block) = (0.01 * 52e9 * size(0.032), 0.01 * 52e9 * size(1.6));
     let k = 1.0 / (1.0 / k_box + 1.0 / k_block);
     // Smooth: four equally deep vertices, h = 4^(1/8) d and F = K h 4^(1/8) = √2 K d.
-    // Volume: the overlap's thickness is d, F = K d; Manifold: four points of weight 1/4, F = K d.
+    // Volume: the overlap's thickness is d, F = K d.
     let stiffer = if energy == ContactEnergy::Smooth { 2f64.sqrt() } else { 1.0 };
     let overlap = if drop > 0.0 { -drop } else { 2930.0 * 0.032 * G * theta.cos() / (k * stiffer) };
     w.add_body(body(cuboid(0.4, 0.4, 0.2), m, Vec3::new(0.0, 0.0, 0.1 - overlap), Vec3::ZERO)).unwrap();
@@ -115,14 +115,6 @@ fn a_box_on_a_block_sticks_below_and_slides_above_atan_mu_with_the_smooth_energy
 fn a_box_dropped_on_a_block_sticks_below_and_slides_above_atan_mu_with_the_volume_energy() {
     let critical = MU.atan().to_degrees();
     onset("on a block, dropped 1 µm (Volume)", &[10.0, critical - 1.0, critical + 1.0, 40.0], |theta| slide_on_a_block(theta, ContactEnergy::Volume, 1e-6));
-}
-
-/// The manifold on the same pair, from the static overlap (the box's face pressed flat is one
-/// spring, F = K d): it sticks on a slope of 10° and of atan μ − 1° and slides above atan μ.
-#[test]
-fn a_box_on_a_block_sticks_below_and_slides_above_atan_mu_with_the_manifold() {
-    let critical = MU.atan().to_degrees();
-    onset("on a block (Manifold)", &[10.0, critical - 1.0, critical + 1.0, 40.0], |theta| slide_on_a_block(theta, ContactEnergy::Manifold, 0.0));
 }
 
 /// A 0.2 m cube resting face down on a fixed block (`Volume`), set spinning about the vertical

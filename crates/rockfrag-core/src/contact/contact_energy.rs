@@ -64,10 +64,13 @@
 //!   `Depth`'s and `Smooth`'s (Walton–Braun's hysteresis acts on the one δ of Ω, which changes
 //!   little while the patch rolls from edge to edge), so rocks roll off a rock and leaning
 //!   rocks part where the others hold (bench/RESULTS.md, issue #13).
-//! - `Manifold`: the clipped points below the reference face, each with its own Walton–Braun
+//! - `Manifold`: the points of the clipped incident face, each with its own Walton–Braun
 //!   history and an area weight (Σ w = 1), pushing along the reference face's normal
 //!   ([`super::manifold`], where the formula, its sources and its limits are): a face pressed
-//!   flat is the spec's one spring, a landing edge of a rocking rock is a loading.
+//!   flat is the spec's one spring, a landing edge of a rocking rock is a loading. Resting
+//!   and rocking contacts hold still, a kicked rock's rocking is damped as with `Depth`; not
+//!   the default: its energy jumps where a tumbling pair changes faces (100 rocks, ε = 1,
+//!   μ = 0: +29 % in 1 s; bench/RESULTS.md, issue #13).
 use super::contact_geometry::{ContactGeometry, Placed};
 use super::contact_point::Clipped;
 use super::overlap_volume::overlap;

@@ -99,20 +99,20 @@ impl<R: FaceLoop, I: FaceLoop> Faces<'_, R, I> {
     }
 
     /// The rotation and shift that take the incident body's frame into the reference body's.
-    pub fn incident_frame(&self) -> (Mat3, Vec3) {
+    fn incident_frame(&self) -> (Mat3, Vec3) {
         let to_reference = self.reference.orientation.inverse();
         (Mat3::from_quat(to_reference * self.incident.orientation), to_reference * (self.incident.position - self.reference.position))
     }
 
     /// The mean of the reference loop's vertices.
-    pub fn reference_centre(&self) -> Vec3 {
+    fn reference_centre(&self) -> Vec3 {
         let count = self.reference_loop.vertex_count();
         (0..count).map(|k| self.reference_loop.vertex(k)).fold(Vec3::ZERO, |s, p| s + p) / count as f64
     }
 
     /// The reference face's side plane k (through its edge from vertex k to k + 1, `centre`
     /// its [`Faces::reference_centre`]): the unit outward normal and offset, reference frame.
-    pub fn side(&self, k: usize, centre: Vec3) -> (Vec3, f64) {
+    fn side(&self, k: usize, centre: Vec3) -> (Vec3, f64) {
         let count = self.reference_loop.vertex_count();
         let p = self.reference_loop.vertex(k);
         let q = self.reference_loop.vertex((k + 1) % count);

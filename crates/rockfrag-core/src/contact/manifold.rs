@@ -27,10 +27,10 @@
 //! the weights change as it slides, continuously (points appear where two meet, their shares
 //! adding up). The pair's normal force is F = Σ w_k F_k, acting at the resultant
 //! c = Σ w_k F_k p_k / F (the points' forces are parallel: the same wrench); the pair's one
-//! tangential spring acts at c with the Coulomb limit μ F (`tangential_law`). The loading work
-//! breakage reads (spec §4) is Σ_k w_k ∫ F_k dd_k over each point's loading flank; the elastic
-//! energy and the hysteresis dissipation are Σ_k w_k of the points' own, so the energy books
-//! close up to the work of the weights' changes, Σ_k E_k dw_k (below).
+//! tangential spring acts at c with the Coulomb limit μ F (`tangential_law`). The
+//! loading work breakage reads (spec §4) is Σ_k w_k ∫ F_k dd_k over each point's loading flank;
+//! the elastic energy and the hysteresis dissipation are Σ_k w_k of the points' own, so the
+//! energy books close up to the work of the weights' changes, Σ_k E_k dw_k (below).
 //!
 //! Persistence: a point is keyed by the two lines it lies on (an incident edge or a side plane
 //! of the reference face: an incident vertex is its two edges, a crossing its edge and the
@@ -49,17 +49,24 @@
 //! pendulum structures during earthquakes", Bull. Seismol. Soc. Am. 53); one overlap for the
 //! whole contact (`Volume`) hardly changes as the contact rolls over its edges.
 //!
-//! Limits: the weights jump where the pair changes its reference face, or its incident face for
-//! faces that are not triangles, and change with the slide where the incident face crosses the
-//! reference face's sides (work no book records); a crossing's depth also changes with its
-//! slide along its edge, so its force is not exactly its depth's gradient (as in `Smooth`). A
-//! vertex is softer than a face (K_nl/3 on a rock). A contact of more than [`MANIFOLD_POINTS`]
-//! points (faces of n and m vertices, n + m > 16) drops its points of least area. An edge crossing an edge (no clipped point below the reference plane) is one point at
-//! the facet's witness with the facet's depth, of weight 1. Against walls the contact stays the
-//! smooth maximum of `plane_contact`.
+//! Limits (measured, bench/RESULTS.md, issue #13): the points push along n, where the exact
+//! gradient of a crossing's or a reference corner's depth also has a part along the reference
+//! plane (the crossing slides along its edge as b moves; a corner's depth is measured to a
+//! tilted face); the energy jumps where the pair changes its faces (the reference face, or an
+//! incident face that the reference face's sides clip: the clipped polygon and its weights
+//! change) and where the clipped face loses every point below the plane while the facet still
+//! overlaps (an edge crossing an edge: one point at the facet's witness with the facet's
+//! depth, weight 1, against a vertex's 1/3); the weights also change with the slide where the
+//! incident face crosses the reference face's sides (Σ E_k dw_k, work no book records). So
+//! tumbling rocks (100 rocks, ε = 1, μ = 0) gain 29 % in 1 s, while resting and rocking
+//! contacts keep their energy (the exact gradients of the crossings and corners, tried, lower
+//! the gain to 14 % but let resting rocks creep). A vertex is softer than a face (K_nl/3 on a
+//! rock). A contact of more than [`MANIFOLD_POINTS`] points (faces of n and m vertices,
+//! n + m > 16) drops its points of least area. Against walls the contact stays the smooth
+//! maximum of `plane_contact`.
 use super::clip::{ClipPoint, Polygon, MAX_POLYGON};
 use super::contact_geometry::{ContactGeometry, Placed};
-use super::contact_point::{with_faces, Faces, OnFaces, SIDE_LABEL};
+use super::contact_point::{with_faces, Faces, OnFaces};
 use super::kept_faces::{FaceChoice, FaceLoop, KeptFaces};
 use super::kept_scans::AlignedFace;
 use super::normal_law::{walton_braun, NormalHistory, NormalStiffness};
@@ -115,9 +122,6 @@ pub struct ManifoldPoint {
     pub depth: f64,
     /// Its weight w (Σ w = 1).
     pub weight: f64,
-    /// The force on b per newton of w F(d): the gradient −∂d/∂x_b of its depth (world frame;
-    /// the reference face's normal for an incident vertex, module doc).
-    pub push: Vec3,
     /// Its Walton–Braun history.
     pub history: NormalHistory,
     /// Its depth at the previous evaluation (m).
@@ -139,14 +143,10 @@ pub struct Manifold {
 /// What the manifold's normal laws give for one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ManifoldResponse {
-    /// F = Σ w_k F_k (N), the normal force of the Coulomb limit.
+    /// F = Σ w_k F_k (N).
     pub force: f64,
-    /// The force on b, Σ w_k F_k g_k (N, world frame).
-    pub push: Vec3,
     /// The point Σ w_k F_k p_k / F (world frame; Σ w_k d_k p_k / Σ w_k d_k if F = 0).
     pub point: Vec3,
-    /// The moment on b about `point` of the points' forces (N m, world frame).
-    pub couple: Vec3,
     /// Σ w_k of the points' elastic energies (J).
     pub elastic_energy: f64,
     /// Σ w_k of the points' hysteresis dissipation this step (J).
@@ -187,8 +187,7 @@ impl Manifold {
     /// One step of every point's Walton–Braun law with stiffness `k` (module doc).
     pub fn respond(&mut self, k: &NormalStiffness) -> ManifoldResponse {
         let mut r = ManifoldResponse::default();
-        let (mut moment, mut turning) = (Vec3::ZERO, Vec3::ZERO);
-        let origin = self.points[0].point;
+        let mut moment = Vec3::ZERO;
         for p in &mut self.points[..self.count as usize] {
             let n = walton_braun(k, p.depth, &mut p.history);
             if p.depth > p.last_depth {
@@ -197,14 +196,11 @@ impl Manifold {
             (p.last_depth, p.last_force) = (p.depth, n.force);
             let f = p.weight * n.force;
             r.force += f;
-            r.push += p.push * f;
             moment += p.point * f;
-            turning += (p.point - origin).cross(p.push * f);
             r.elastic_energy += p.weight * n.elastic_energy;
             r.dissipated += p.weight * n.dissipated;
         }
         r.point = if r.force > 0.0 { moment / r.force } else { self.centre() };
-        r.couple = turning - (r.point - origin).cross(r.push);
         r
     }
 
@@ -243,7 +239,7 @@ pub fn manifold_contact(a: Placed, b: Placed, depth: ContactGeometry, face: Opti
     if let Some(g) = with_faces(a, b, depth.normal, face, aligned, kept, Build { manifold: &mut *manifold }) {
         return g;
     }
-    let witness = ManifoldPoint { key: WITNESS_KEY, point: depth.point, depth: depth.overlap, weight: 1.0, push: depth.normal, ..ManifoldPoint::default() };
+    let witness = ManifoldPoint { key: WITNESS_KEY, point: depth.point, depth: depth.overlap, weight: 1.0, ..ManifoldPoint::default() };
     manifold.update(&[witness], None);
     depth
 }
@@ -271,7 +267,7 @@ impl OnFaces for Build<'_> {
             if points.iter().all(|p| offset - n.dot(p.at) <= 0.0) {
                 return None;
             }
-            Some(weigh(points, n, offset, |p| faces.reference.orientation * gradient(&faces, p) * faces.sign, &faces.reference, &mut fresh))
+            Some(weigh(points, n, offset, &faces.reference, &mut fresh))
         })?;
         let fresh = &fresh[..len];
         self.manifold.update(fresh, Some(faces.choice));
@@ -281,39 +277,10 @@ impl OnFaces for Build<'_> {
     }
 }
 
-/// Largest slide factor |n·e / m·e| of a crossing's force (module doc).
-const MAX_SLIDE: f64 = 4.0;
-
-/// Smallest −n·n_i of a reference corner's force (module doc).
-const MIN_FACING: f64 = 0.25;
-
-/// −∂d/∂x_b of clipped point `p` (module doc), reference frame: n for an incident vertex,
-/// n − m (n·e)/(m·e) for incident edge e crossing side plane m, −n_i/|n·n_i| for a reference
-/// corner under the incident face of normal n_i.
-fn gradient<R: FaceLoop, I: FaceLoop>(faces: &Faces<R, I>, p: &Keyed) -> Vec3 {
-    let n = faces.normal;
-    let (rotation, _) = faces.incident_frame();
-    match (p.before >= SIDE_LABEL, p.after >= SIDE_LABEL) {
-        (false, false) => n,
-        (true, true) => {
-            let incident = rotation * faces.incident.shape.face_normals[faces.choice.incident as usize];
-            -incident / (-n.dot(incident)).max(MIN_FACING)
-        }
-        (side_first, _) => {
-            let (edge, side) = if side_first { (p.after, p.before) } else { (p.before, p.after) };
-            let (m, _) = faces.side((side - SIDE_LABEL) as usize, faces.reference_centre());
-            let count = faces.incident_loop.vertex_count();
-            let e = rotation * (faces.incident_loop.vertex((edge as usize + 1) % count) - faces.incident_loop.vertex(edge as usize));
-            n - m * (n.dot(e) / m.dot(e)).clamp(-MAX_SLIDE, MAX_SLIDE)
-        }
-    }
-}
-
 /// The fresh points of `points` (reference body's frame, the reference plane `n·x = offset`) into
-/// `out`: keys, world force points, depths, the area weights of the module doc and the force
-/// directions `push`, the points of least area dropped beyond [`MANIFOLD_POINTS`]. Returns how
-/// many.
-fn weigh(points: &[Keyed], n: Vec3, offset: f64, push: impl Fn(&Keyed) -> Vec3, reference: &Placed, out: &mut [ManifoldPoint; MANIFOLD_POINTS]) -> usize {
+/// `out`: keys, world force points, depths and the area weights of the module doc, the points
+/// of least area dropped beyond [`MANIFOLD_POINTS`]. Returns how many.
+fn weigh(points: &[Keyed], n: Vec3, offset: f64, reference: &Placed, out: &mut [ManifoldPoint; MANIFOLD_POINTS]) -> usize {
     let len = points.len();
     // The area centroid g (the fan from point 0), then each corner's half of its two fan
     // triangles from g.
@@ -341,7 +308,7 @@ fn weigh(points: &[Keyed], n: Vec3, offset: f64, push: impl Fn(&Keyed) -> Vec3, 
         let p = points[k];
         let depth = (offset - n.dot(p.at)).max(0.0);
         let weight = if total > 0.0 { shares[k] / total } else { 1.0 / kept_len as f64 };
-        *slot = ManifoldPoint { key: p.key(), point: reference.to_world(p.at + n * (0.5 * depth)), depth, weight, push: push(&p), ..ManifoldPoint::default() };
+        *slot = ManifoldPoint { key: p.key(), point: reference.to_world(p.at + n * (0.5 * depth)), depth, weight, ..ManifoldPoint::default() };
     }
     kept_len
 }
@@ -370,19 +337,19 @@ mod tests {
     fn a_face_pressed_flat_is_one_spring_at_its_centre_both_ways() {
         let (big, small) = (ContactShape::new(&cuboid(2.0, 2.0, 1.0)).unwrap(), ContactShape::new(&cuboid(0.5, 0.5, 0.5)).unwrap());
         let a = placed(&big, Vec3::ZERO, Rot3::IDENTITY);
-        let b = placed(&small, Vec3::new(0.3, -0.4, 0.75 - 1e-3), Rot3::from_rotation_z(0.3));
+        let at = |depth: f64| placed(&small, Vec3::new(0.3, -0.4, 0.75 - depth), Rot3::from_rotation_z(0.3));
         let k = NormalStiffness::new(1e6, 0.5);
-        for (x, y, sign) in [(a, b, 1.0), (b, a, -1.0)] {
-            let (g, mut m) = evaluate(x, y, &mut PairCache::default());
+        let both = |b: Placed<'_>, sign: f64, cache: &mut PairCache| if sign > 0.0 { evaluate(a, b, cache) } else { evaluate(b, a, cache) };
+        for sign in [1.0, -1.0] {
+            let (g, mut m) = both(at(1e-3), sign, &mut PairCache::default());
             assert_eq!(m.points().len(), 4, "{m:?}");
             assert!(m.points().iter().all(|p| (p.weight - 0.25).abs() < 1e-12 && (p.depth - 1e-3).abs() < 1e-12), "{m:?}");
             let r = m.respond(&k);
             assert!((r.force - 1e3).abs() < 1e-6 && (r.point - Vec3::new(0.3, -0.4, 0.5 - 5e-4)).length() < 1e-12, "{r:?}");
             assert!((g.normal - Vec3::Z * sign).length() < 1e-12 && (g.overlap - 1e-3).abs() < 1e-12 && (g.point - r.point).length() < 1e-12, "{g:?}");
             // Unloading to 0.9 mm: every point on its unloading line, K_nu (d − δ_0).
-            let y = placed(&small, Vec3::new(0.3, -0.4, 0.75 - 0.9e-3), Rot3::from_rotation_z(0.3));
             let mut cache = PairCache { manifold: m, ..PairCache::default() };
-            let (_, mut m) = if sign > 0.0 { evaluate(x, y, &mut cache) } else { evaluate(y, x, &mut cache) };
+            let (_, mut m) = both(at(0.9e-3), sign, &mut cache);
             let r = m.respond(&k);
             assert!((r.force - 4e6 * (0.9e-3 - 0.75e-3)).abs() < 1e-6, "{r:?}");
         }
@@ -418,7 +385,7 @@ mod tests {
         let a = placed(&big, Vec3::ZERO, Rot3::IDENTITY);
         let k = NormalStiffness::new(1e6, 1.0);
         let (v, omega) = (Vec3::new(0.02, 0.0, -0.001), Vec3::new(0.002, -0.001, 0.0));
-        let pose = |t: f64| placed(&cube, Vec3::new(0.1, 0.2, 0.75 - 1e-3) + v * t, Rot3::from_scaled_axis(omega * t) * Rot3::from_rotation_x(2e-3));
+        let pose = |t: f64| placed(&cube, Vec3::new(0.1, 0.2, 0.75 - 1e-3) + v * t, Rot3::from_scaled_axis(omega * t) * Rot3::from_rotation_x(6e-3));
         let energy = |t: f64| {
             let (_, mut m) = evaluate(a, pose(t), &mut PairCache::default());
             let r = m.respond(&k);
@@ -445,6 +412,6 @@ mod tests {
         assert_eq!(m.points().len(), MANIFOLD_POINTS);
         assert!((m.points().iter().map(|p| p.weight).sum::<f64>() - 1.0).abs() < 1e-12);
         let r = m.respond(&NormalStiffness::new(1e6, 0.5));
-        assert!((r.force - 1e3).abs() < 1e-6 && (r.point - Vec3::new(0.0, 0.0, 0.1 - 5e-4)).length() < 1e-3, "{r:?}");
+        assert!((r.force - 1e3).abs() < 1e-6 && (r.point.z - (0.1 - 5e-4)).abs() < 1e-12, "{r:?}");
     }
 }

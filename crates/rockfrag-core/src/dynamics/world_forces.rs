@@ -78,9 +78,6 @@ fn point_velocity(b: &Bodies, i: usize, point: Vec3) -> Vec3 {
 /// loading work done in it (J).
 struct NormalPart {
     force: f64,
-    /// The force on b (N) and its moment about `point` beyond its lever arm (N m).
-    push: Vec3,
-    couple: Vec3,
     law_force: f64,
     point: Vec3,
     elastic: f64,
@@ -125,7 +122,7 @@ fn apply_laws(cx: &LawContext, p: &mut PairState, manifold: Option<&mut Manifold
                 p.loading_work = if cx.charge_newborns { 0.5 * law.normal.loading * loaded } else { 0.0 };
             }
             let r = m.respond(&law.normal);
-            NormalPart { force: r.force, push: r.push, couple: r.couple, law_force: r.force, point: r.point, elastic: r.elastic_energy, dissipated: r.dissipated, loading_work: r.loading_work }
+            NormalPart { force: r.force, law_force: r.force, point: r.point, elastic: r.elastic_energy, dissipated: r.dissipated, loading_work: r.loading_work }
         }
         None => {
             if adopt {
@@ -138,8 +135,7 @@ fn apply_laws(cx: &LawContext, p: &mut PairState, manifold: Option<&mut Manifold
             }
             let r = walton_braun(&law.normal, g.overlap, &mut p.normal_history);
             let work = if g.overlap > p.last_overlap { 0.5 * (r.force + p.law_force) * (g.overlap - p.last_overlap) } else { 0.0 };
-            let force = r.force * g.force_factor;
-            NormalPart { force, push: g.normal * force, couple: g.couple * force, law_force: r.force, point: g.point, elastic: r.elastic_energy, dissipated: r.dissipated, loading_work: work }
+            NormalPart { force: r.force * g.force_factor, law_force: r.force, point: g.point, elastic: r.elastic_energy, dissipated: r.dissipated, loading_work: work }
         }
     };
     p.loading_work += normal.loading_work;
@@ -172,10 +168,10 @@ fn apply_laws(cx: &LawContext, p: &mut PairState, manifold: Option<&mut Manifold
     p.dissipated_friction = tangential.dissipated;
     let damping = contact_damping(cx, p, &law, normal_force, g.normal, relative);
     p.dissipated_damping = -damping.dot(relative) * cx.dt;
-    p.force_a = -normal.push + tangential.force + damping;
-    p.torque_a = (point - b.positions[ia]).cross(p.force_a) - normal.couple;
+    p.force_a = -g.normal * normal_force + tangential.force + damping;
+    p.torque_a = (point - b.positions[ia]).cross(p.force_a) - g.couple * normal_force;
     p.torque_b = match p.b {
-        Contactee::Body(_) => (point - b.positions[ib]).cross(-p.force_a) + normal.couple,
+        Contactee::Body(_) => (point - b.positions[ib]).cross(-p.force_a) + g.couple * normal_force,
         Contactee::Wall(_) => Vec3::ZERO,
     };
     if let Some(t) = twisting {
