@@ -17,7 +17,7 @@
 mod engine_common;
 use engine_common::*;
 use rockfrag_core::contact::{ClipNarrowPhase, ContactEnergy, Contactee};
-use rockfrag_core::dynamics::{BodyDesc, World};
+use rockfrag_core::dynamics::{BodyDesc, BodyId, World};
 use rockfrag_core::math::{Rot3, Vec3};
 
 const G: f64 = 9.81;
@@ -214,6 +214,23 @@ fn a_face_on_a_face_holds_still() {
     }
 }
 
+/// A 0.2 m rock of material `m` settled in `w` on a fixed block (or on a wall), 3 s damped,
+/// then at rest turning at `spin`, undamped: its id.
+fn kicked(w: &mut World, m: usize, seed: u64, on_a_wall: bool, spin: Vec3) -> BodyId {
+    if on_a_wall {
+        w.add_plane(Vec3::ZERO, Vec3::Z, m);
+    } else {
+        w.add_body(fixed(cuboid(1.0, 1.0, 0.4), m, Vec3::new(0.0, 0.0, -0.2), Rot3::IDENTITY)).unwrap();
+    }
+    let id = w.add_body(BodyDesc { orientation: random_orientation(seed), ..body(random_rock(seed, SIZE), m, Vec3::new(0.0, 0.0, 0.13), Vec3::ZERO) }).unwrap();
+    w.set_numerical_damping(10.0);
+    w.step((3.0 / w.dt()) as usize).unwrap();
+    w.set_numerical_damping(0.0);
+    w.set_velocity(id, Vec3::ZERO).unwrap();
+    w.set_angular_velocity(id, spin).unwrap();
+    id
+}
+
 /// Energy of a rocking rock over 1e5 undamped steps, in m·g·d: the worst excursion |E − E₀|
 /// (bounded oscillation of the integrator included) and the drift, the mean of E over the last
 /// 1e4 steps minus that over the first 1e4.
@@ -229,17 +246,7 @@ fn rocking(seed: u64, energy: ContactEnergy, on_a_wall: bool) -> Rocking {
     let mut w = awake_world(Vec3::new(0.0, 0.0, -G));
     let m = w.add_material(material(1.0, 0.0, 0.01)).unwrap();
     w.set_narrow_phase(Box::new(ClipNarrowPhase { energy }));
-    if on_a_wall {
-        w.add_plane(Vec3::ZERO, Vec3::Z, m);
-    } else {
-        w.add_body(fixed(cuboid(1.0, 1.0, 0.4), m, Vec3::new(0.0, 0.0, -0.2), Rot3::IDENTITY)).unwrap();
-    }
-    let id = w.add_body(BodyDesc { orientation: random_orientation(seed), ..body(random_rock(seed, SIZE), m, Vec3::new(0.0, 0.0, 0.13), Vec3::ZERO) }).unwrap();
-    w.set_numerical_damping(10.0);
-    w.step((3.0 / w.dt()) as usize).unwrap();
-    w.set_numerical_damping(0.0);
-    w.set_velocity(id, Vec3::ZERO).unwrap();
-    w.set_angular_velocity(id, Vec3::new(0.1, 0.05, 0.0)).unwrap();
+    let id = kicked(&mut w, m, seed, on_a_wall, Vec3::new(0.1, 0.05, 0.0));
     let e0 = w.energy().total();
     let mgd = w.masses()[w.body_index(id).unwrap()] * G * SIZE;
     let (steps, window) = (100_000, 10_000);
@@ -282,13 +289,7 @@ fn a_rocking_rock_keeps_its_energy_with_the_smooth_volume_and_manifold_energies(
 fn rocking_left(seed: u64, energy: ContactEnergy) -> f64 {
     let (mut w, m) = world();
     w.set_narrow_phase(Box::new(ClipNarrowPhase { energy }));
-    w.add_body(fixed(cuboid(1.0, 1.0, 0.4), m, Vec3::new(0.0, 0.0, -0.2), Rot3::IDENTITY)).unwrap();
-    let id = w.add_body(BodyDesc { orientation: random_orientation(seed), ..body(random_rock(seed, SIZE), m, Vec3::new(0.0, 0.0, 0.13), Vec3::ZERO) }).unwrap();
-    w.set_numerical_damping(10.0);
-    w.step((3.0 / w.dt()) as usize).unwrap();
-    w.set_numerical_damping(0.0);
-    w.set_velocity(id, Vec3::ZERO).unwrap();
-    w.set_angular_velocity(id, Vec3::new(0.3, 0.15, 0.0)).unwrap();
+    kicked(&mut w, m, seed, false, Vec3::new(0.3, 0.15, 0.0));
     let kick = w.energy().kinetic();
     w.step((0.5 / w.dt()) as usize).unwrap();
     let left = w.energy().kinetic() / kick;

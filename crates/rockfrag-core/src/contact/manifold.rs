@@ -327,6 +327,11 @@ mod tests {
         Placed { shape, position, orientation }
     }
 
+    /// A 2 × 2 × 1 m block and a 0.5 m cube.
+    fn block_and_cube() -> (ContactShape, ContactShape) {
+        (ContactShape::new(&cuboid(2.0, 2.0, 1.0)).unwrap(), ContactShape::new(&cuboid(0.5, 0.5, 0.5)).unwrap())
+    }
+
     /// The manifold of a and b after one evaluation from a fresh cache, and the contact.
     fn evaluate(a: Placed, b: Placed, cache: &mut PairCache) -> (ContactGeometry, Manifold) {
         let g = polyhedron_contact(a, b, cache, ContactEnergy::Manifold).expect("touching");
@@ -335,7 +340,7 @@ mod tests {
 
     #[test]
     fn a_face_pressed_flat_is_one_spring_at_its_centre_both_ways() {
-        let (big, small) = (ContactShape::new(&cuboid(2.0, 2.0, 1.0)).unwrap(), ContactShape::new(&cuboid(0.5, 0.5, 0.5)).unwrap());
+        let (big, small) = block_and_cube();
         let a = placed(&big, Vec3::ZERO, Rot3::IDENTITY);
         let at = |depth: f64| placed(&small, Vec3::new(0.3, -0.4, 0.75 - depth), Rot3::from_rotation_z(0.3));
         let k = NormalStiffness::new(1e6, 0.5);
@@ -360,8 +365,7 @@ mod tests {
         // A cube's edge (two corners of its square face, 1/4 each) and a vertex (one corner of a
         // square, 1/4) pressed into a block: F = K d Σ w of the deep corners, at the edge's
         // middle and at the vertex.
-        let big = ContactShape::new(&cuboid(2.0, 2.0, 1.0)).unwrap();
-        let cube = ContactShape::new(&cuboid(0.5, 0.5, 0.5)).unwrap();
+        let (big, cube) = block_and_cube();
         let a = placed(&big, Vec3::ZERO, Rot3::IDENTITY);
         let k = NormalStiffness::new(1e6, 0.5);
         let edge = placed(&cube, Vec3::new(0.1, 0.2, 0.5 + 0.25 * 2f64.sqrt() - 2e-3), Rot3::from_rotation_x(std::f64::consts::FRAC_PI_4));
@@ -380,8 +384,7 @@ mod tests {
     /// on a block.
     #[test]
     fn the_force_is_the_gradient_of_the_points_energy_on_a_tilted_face() {
-        let big = ContactShape::new(&cuboid(2.0, 2.0, 1.0)).unwrap();
-        let cube = ContactShape::new(&cuboid(0.5, 0.5, 0.5)).unwrap();
+        let (big, cube) = block_and_cube();
         let a = placed(&big, Vec3::ZERO, Rot3::IDENTITY);
         let k = NormalStiffness::new(1e6, 1.0);
         let (v, omega) = (Vec3::new(0.02, 0.0, -0.001), Vec3::new(0.002, -0.001, 0.0));
