@@ -2,7 +2,7 @@
 //! phase, narrow phase, laws and integration (`World::timings`).
 //!
 //! `cargo run --release -p rockfrag-core --example engine_bench -- [rocks] [steps] [threads]
-//! [depth|smooth|volume]` (defaults 2000, 2000, 1, depth: the polyhedra's contact energy). The bed: rocks of size 0.2 m (ore, f_s = 0.01) on a loose grid
+//! [depth|smooth|volume|manifold]` (defaults 2000, 2000, 1, depth: the polyhedra's contact energy). The bed: rocks of size 0.2 m (ore, f_s = 0.01) on a loose grid
 //! (spacing 0.26 m) in a 2 m × 2 m box, falling at 2 m/s; the first half of the steps lets
 //! the grid collapse into contacts, the second half is timed. dt = 1e-5 s fixed.
 use rockfrag_core::contact::{ClipNarrowPhase, ContactEnergy};

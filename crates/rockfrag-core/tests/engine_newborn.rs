@@ -58,6 +58,12 @@ fn total_energy_is_kept_across_a_breakage_on_the_floor_with_the_volume_energy() 
     breakage_on_the_floor(ContactEnergy::Volume);
 }
 
+/// The manifold: every point of a newborn's contact adopts its depth.
+#[test]
+fn total_energy_is_kept_across_a_breakage_on_the_floor_with_the_manifold() {
+    breakage_on_the_floor(ContactEnergy::Manifold);
+}
+
 fn breakage_on_the_floor(energy: ContactEnergy) {
     // A 0.3 m rock at 14 m/s onto the floor, no gravity; seeds until one breaks into fragments
     // of ≥ 10 % of its size. Kinetic energy is split exactly (v + ω × r), the springs of the

@@ -62,7 +62,8 @@
 //! contacts keep their energy (the exact gradients of the crossings and corners, tried, lower
 //! the gain to 14 % but let resting rocks creep). A vertex is softer than a face (K_nl/3 on a
 //! rock). A contact of more than [`MANIFOLD_POINTS`] points (faces of n and m vertices,
-//! n + m > 16) drops its points of least area. Against walls the contact stays the smooth
+//! n + m > 16) drops its points of least area, the energy of their springs unbooked (a face of
+//! a default rock is a triangle: at most 6 points on another rock, 7 on a box). Against walls the contact stays the smooth
 //! maximum of `plane_contact`.
 use super::clip::{ClipPoint, Polygon, MAX_POLYGON};
 use super::contact_geometry::{ContactGeometry, Placed};
@@ -204,10 +205,11 @@ impl Manifold {
         r
     }
 
-    /// Σ w_k d_k p_k / Σ w_k d_k, where the points' forces act together on the loading line.
+    /// Σ w_k d_k p_k / Σ w_k d_k, where the points' forces act together on the loading line
+    /// (Σ w_k p_k if no point is below the plane, which only a dropped point can leave).
     fn centre(&self) -> Vec3 {
         let (sum, weight) = self.points().iter().fold((Vec3::ZERO, 0.0), |(s, w), p| (s + p.point * (p.weight * p.depth), w + p.weight * p.depth));
-        sum / weight
+        if weight > 0.0 { sum / weight } else { self.points().iter().fold(Vec3::ZERO, |s, p| s + p.point * p.weight) }
     }
 
     /// The manifold of this step, `fresh` (keys, points, depths and weights), its histories
@@ -294,8 +296,8 @@ fn weigh(points: &[Keyed], n: Vec3, offset: f64, reference: &Placed, out: &mut [
     let g = if area > 0.0 { moment / (3.0 * area) } else { points.iter().fold(Vec3::ZERO, |s, p| s + p.at) / len as f64 };
     let fan = |k: usize| (points[k].at - g).cross(points[(k + 1) % len].at - g).length();
     let mut shares = [0.0f64; MAX_POLYGON];
-    for k in 0..len {
-        shares[k] = 0.5 * (fan(k) + fan((k + len - 1) % len));
+    for (k, share) in shares[..len].iter_mut().enumerate() {
+        *share = 0.5 * (fan(k) + fan((k + len - 1) % len));
     }
     let (mut kept, mut kept_len): ([usize; MAX_POLYGON], usize) = (std::array::from_fn(|k| k), len);
     while kept_len > MANIFOLD_POINTS {
