@@ -16,9 +16,10 @@ pub enum Contactee {
 }
 
 /// State of one candidate pair (body a, contactee b): what the contact laws and the
-/// accumulation read and write. The narrow phase's cache of the pair (three to four times its
-/// size) lies in its own array beside it ([`PairList`]), so that the laws' and the
-/// accumulation's passes stream through these alone.
+/// accumulation read and write. The narrow phase's cache of the pair lies in its own array
+/// beside it ([`PairList`]), so that the accumulation's pass streams through these alone; the
+/// laws' pass also reads the cache's contact manifold (`PairCache::manifold`, empty unless the
+/// narrow phase is `ContactEnergy::Manifold`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PairState {
     /// Id of body a (the lower id for body pairs).
