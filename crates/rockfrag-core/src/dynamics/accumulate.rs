@@ -17,6 +17,7 @@
 //! (measured on the 41 275-rock bed, see bench/RESULTS.md). The sums of the bodies summed are
 //! those of every pair in order, as before: the same bits.
 use super::body::{moving, Bodies};
+use super::periodic::Periodic;
 use super::world::World;
 use crate::contact::history::{Contactee, PairGate, PairState};
 use crate::math::Vec3;
@@ -81,11 +82,14 @@ struct Booked {
     adopted: f64,
 }
 
-/// Which bodies move and which are newborn.
+/// Which bodies move and which are newborn; where they are (for a pair's point on b's own
+/// image in a periodic world).
 struct Flags<'a> {
     fixed: &'a [bool],
     asleep: &'a [bool],
     newborn: &'a [bool],
+    positions: &'a [Vec3],
+    periodic: Option<Periodic>,
 }
 
 impl Flags<'_> {
@@ -118,7 +122,8 @@ fn sum_pairs<'p>(pairs: impl Iterator<Item = &'p PairState>, flags: &Flags, summ
         if is_body && summed[ib] {
             sums.forces[ib] -= p.force_a;
             sums.torques[ib] += p.torque_b;
-            sums.load(ib, g.point, p.share_b * p.loading_work);
+            let shift = flags.periodic.map_or(Vec3::ZERO, |q| q.image(flags.positions[ia], flags.positions[ib]));
+            sums.load(ib, g.point - shift, p.share_b * p.loading_work);
         }
     }
     booked
@@ -139,7 +144,7 @@ impl World {
         half.torques.resize(n, Vec3::ZERO);
         half.loading.resize(n, 0.0);
         half.peaks.resize(n, None);
-        let Bodies { forces, torques, loading_energies, peak_contacts, fixed, asleep, newborn, .. } = &mut self.bodies;
+        let Bodies { forces, torques, loading_energies, peak_contacts, fixed, asleep, newborn, positions, .. } = &mut self.bodies;
         half.summed.clear();
         if half.was_asleep.len() == n {
             half.summed.extend(asleep.iter().zip(&half.was_asleep).map(|(&now, &before)| !(now && before)));
@@ -151,7 +156,7 @@ impl World {
             half.summed[gate.ib as usize] = true;
         }
         let summed = &half.summed;
-        let flags = Flags { fixed, asleep, newborn };
+        let flags = Flags { fixed, asleep, newborn, positions, periodic: self.periodic };
         let mut first = Sums { forces, torques, loading: loading_energies, peaks: peak_contacts };
         let mut second = Sums { forces: &mut half.forces, torques: &mut half.torques, loading: &mut half.loading, peaks: &mut half.peaks };
         let (pairs, gates, wall_pairs) = (&self.pairs.states, &self.gates, &self.wall_pairs.states);

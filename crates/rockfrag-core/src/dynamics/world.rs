@@ -2,6 +2,7 @@
 //! Stepping lives in `world_step.rs`, the force pass in `world_forces.rs`.
 use super::body::{Bodies, BodyDesc, BodyId, NewBody};
 use super::energy::EnergyBalance;
+use super::periodic::Periodic;
 use super::error::EngineError;
 use super::rotation::angular_momentum;
 use super::sleep::SleepSettings;
@@ -79,6 +80,12 @@ pub struct World {
     /// Per body, how far its points can move over the step being evaluated (m).
     pub(super) reach: Vec<f64>,
     pub(super) sweep: SweepAndPrune,
+    /// Periodic lateral boundaries (`super::periodic`), if any.
+    pub(super) periodic: Option<Periodic>,
+    /// The broad phase's images of the bodies in a periodic world: centres, radii, body.
+    pub(super) image_centres: Vec<Vec3>,
+    pub(super) image_radii: Vec<f64>,
+    pub(super) image_origin: Vec<usize>,
     pub(super) narrow: Box<dyn NarrowPhase>,
     pub(super) time_step: TimeStep,
     pub(super) dt: f64,
@@ -142,6 +149,10 @@ impl World {
             scratch: Vec::new(),
             reach: Vec::new(),
             sweep: SweepAndPrune::default(),
+            periodic: None,
+            image_centres: Vec::new(),
+            image_radii: Vec::new(),
+            image_origin: Vec::new(),
             narrow: Box::new(ClipNarrowPhase::default()),
             time_step: TimeStep::default(),
             dt: 0.0,
@@ -301,6 +312,16 @@ impl World {
         self.pairs_dirty = true;
         self.forces_valid = false;
         self.update_bound();
+        self.check_periods();
+    }
+
+    /// A period too short for the bodies (`Periodic::check`) is the next step's error.
+    fn check_periods(&mut self) {
+        let Some(periodic) = self.periodic else { return };
+        let reach = 2.0 * (1.0 + self.margin_fraction) * self.bodies.radii.iter().copied().fold(0.0, f64::max);
+        if let Some(problem) = periodic.check(reach) {
+            self.pending_error = Some(EngineError::InvalidInput { name: "periodic length", value: problem, allowed: "above twice the largest pair reach, so that no body touches two images of another" });
+        }
     }
 
     /// Recompute the stability bound (see `time_step`) and the automatic dt.
@@ -318,6 +339,26 @@ impl World {
             Ok(_) => self.dt = 0.0,
             Err(_) => {}
         }
+    }
+
+    /// Periodic lateral boundaries with periods `lengths` = [L_x, L_y] (m; 0 on an axis that
+    /// is not periodic), or none (see `super::periodic`). A period must be finite and 0 or
+    /// positive; one too short for the bodies (not above twice a pair's reach) is reported by
+    /// the next step.
+    pub fn set_periodic(&mut self, lengths: Option<[f64; 2]>) -> Result<(), EngineError> {
+        if let Some(l) = lengths {
+            if let Some(&bad) = l.iter().find(|x| !x.is_finite() || **x < 0.0) {
+                return Err(EngineError::InvalidInput { name: "periodic length", value: bad.to_string(), allowed: "0 (not periodic) or a positive length in m" });
+            }
+        }
+        self.periodic = lengths.filter(|l| l.iter().any(|&x| x > 0.0)).map(|lengths| Periodic { lengths });
+        self.structure_changed();
+        Ok(())
+    }
+
+    /// The periodic lateral boundaries, if any.
+    pub fn periodic(&self) -> Option<Periodic> {
+        self.periodic
     }
 
     /// Add a wall: the plane through `point` with normal `normal` (pointing into the free

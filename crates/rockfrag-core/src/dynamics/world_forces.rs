@@ -7,6 +7,7 @@
 use super::body::Bodies;
 use super::error::EngineError;
 use super::parallel::{each_light_mut, each_mut, each_mut2, each_mut3};
+use super::periodic::Periodic;
 use super::world::{EnergyPartition, World};
 use crate::contact::history::{Contactee, PairGate, PairState};
 use crate::contact::manifold::Manifold;
@@ -32,10 +33,22 @@ struct LawContext<'a> {
     dt: f64,
     /// Damping ratio of the temporary contact damping (0: off).
     contact_damping: f64,
+    /// Periodic lateral boundaries, if any.
+    periodic: Option<Periodic>,
 }
 
 fn placed(b: &Bodies, i: usize) -> Placed<'_> {
-    Placed { shape: &b.contact_shapes[i], position: b.positions[i], orientation: b.orientations[i] }
+    placed_at(b, i, Vec3::ZERO)
+}
+
+/// Body i placed at its image shifted by `shift` (`super::periodic`).
+fn placed_at(b: &Bodies, i: usize, shift: Vec3) -> Placed<'_> {
+    Placed { shape: &b.contact_shapes[i], position: b.positions[i] + shift, orientation: b.orientations[i] }
+}
+
+/// The shift of body `ib`'s image nearest to body `ia` (zero without periodic boundaries).
+pub(super) fn image_shift(b: &Bodies, periodic: Option<Periodic>, ia: usize, ib: usize) -> Vec3 {
+    periodic.map_or(Vec3::ZERO, |p| p.image(b.positions[ia], b.positions[ib]))
 }
 
 /// Whether the pair can change this step (one side moves).
@@ -50,7 +63,7 @@ fn reach_of_motion(b: &Bodies, i: usize, dt: f64) -> f64 {
 
 /// Narrow phase of a body pair; `reach[i]` is [`reach_of_motion`] of body i. A pair whose
 /// gate clearance stays positive after the bodies' reach is apart and is not read.
-fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, gate: &mut PairGate, cache: &mut PairCache, reach: &[f64]) {
+fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, gate: &mut PairGate, cache: &mut PairCache, reach: &[f64], periodic: Option<Periodic>) {
     let clearance = gate.clearance - reach[gate.ia as usize] - reach[gate.ib as usize];
     if clearance > 0.0 {
         gate.clearance = clearance;
@@ -58,19 +71,21 @@ fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, gat
     }
     gate.evaluated = true;
     let radii = b.radii[p.ia] + b.radii[p.ib];
-    let distance = (b.positions[p.ia] - b.positions[p.ib]).length();
+    let shift = image_shift(b, periodic, p.ia, p.ib);
+    let distance = (b.positions[p.ia] - (b.positions[p.ib] + shift)).length();
     p.geometry = if distance > radii {
         cache.clearance = distance - radii;
         None
     } else {
-        narrow.polyhedra(placed(b, p.ia), placed(b, p.ib), cache)
+        narrow.polyhedra(placed(b, p.ia), placed_at(b, p.ib, shift), cache)
     };
     gate.clearance = cache.clearance;
     gate.touching = p.geometry.is_some();
 }
 
-fn point_velocity(b: &Bodies, i: usize, point: Vec3) -> Vec3 {
-    b.velocities[i] + b.angular_velocities[i].cross(point - b.positions[i])
+/// The velocity of body i's image shifted by `shift` at `point`.
+fn point_velocity(b: &Bodies, i: usize, shift: Vec3, point: Vec3) -> Vec3 {
+    b.velocities[i] + b.angular_velocities[i].cross(point - (b.positions[i] + shift))
 }
 
 /// The normal part of a pair's contact laws for one step: the normal force F (N) at `point`,
@@ -140,11 +155,15 @@ fn apply_laws(cx: &LawContext, p: &mut PairState, manifold: Option<&mut Manifold
     };
     p.loading_work += normal.loading_work;
     let (normal_force, point) = (normal.force, normal.point);
-    let v_b = match p.b {
-        Contactee::Body(_) => point_velocity(b, ib, point),
+    let shift = match p.b {
+        Contactee::Body(_) => image_shift(b, cx.periodic, ia, ib),
         Contactee::Wall(_) => Vec3::ZERO,
     };
-    let relative = point_velocity(b, ia, point) - v_b;
+    let v_b = match p.b {
+        Contactee::Body(_) => point_velocity(b, ib, shift, point),
+        Contactee::Wall(_) => Vec3::ZERO,
+    };
+    let relative = point_velocity(b, ia, Vec3::ZERO, point) - v_b;
     // The tangential spring; with a patch radius (the overlap-volume contact) it and the
     // twisting spring under one limit (`twisting_law`), its torque `twisting`.
     let (tangential, twisting) = if g.twist_radius > 0.0 {
@@ -171,7 +190,7 @@ fn apply_laws(cx: &LawContext, p: &mut PairState, manifold: Option<&mut Manifold
     p.force_a = -g.normal * normal_force + tangential.force + damping;
     p.torque_a = (point - b.positions[ia]).cross(p.force_a) - g.couple * normal_force;
     p.torque_b = match p.b {
-        Contactee::Body(_) => (point - b.positions[ib]).cross(-p.force_a) + g.couple * normal_force,
+        Contactee::Body(_) => (point - (b.positions[ib] + shift)).cross(-p.force_a) + g.couple * normal_force,
         Contactee::Wall(_) => Vec3::ZERO,
     };
     if let Some(t) = twisting {
@@ -210,6 +229,7 @@ impl World {
         self.reach.resize(b.len(), 0.0);
         each_light_mut(&mut self.reach, |i, r| *r = reach_of_motion(b, i, dt));
         let reach = &self.reach;
+        let periodic = self.periodic;
         // The gates are made here, the first force pass after the pair list changed
         // (`store_gates` dropped the old ones).
         if self.gates.len() != self.pairs.len() {
@@ -219,7 +239,7 @@ impl World {
         each_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, p, gate, cache| {
             gate.evaluated = false;
             if b.moves(gate.ia as usize) || b.moves(gate.ib as usize) {
-                narrow_body_pair(b, narrow, p, gate, cache, reach);
+                narrow_body_pair(b, narrow, p, gate, cache, reach, periodic);
             }
         });
         let walls = &self.walls;
@@ -230,7 +250,7 @@ impl World {
             }
         });
         let t1 = Instant::now();
-        let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, charge_newborns: self.charge_newborns, dt, contact_damping: self.contact_damping };
+        let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, charge_newborns: self.charge_newborns, dt, contact_damping: self.contact_damping, periodic };
         each_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, p, gate, cache| {
             if gate.evaluated {
                 apply_laws(&cx, p, Some(&mut cache.manifold));

@@ -141,7 +141,23 @@ impl World {
         self.inflated.clear();
         self.inflated.extend(b.radii.iter().map(|r| r * m));
         let fixed = &b.fixed;
-        self.sweep.pairs(&b.positions, &self.inflated, |i, j| fixed[i] && fixed[j], &mut self.index_pairs);
+        match self.periodic {
+            None => self.sweep.pairs(&b.positions, &self.inflated, |i, j| fixed[i] && fixed[j], &mut self.index_pairs),
+            Some(periodic) => {
+                // The cell with the images near its boundaries; a pair found through an image is
+                // the pair of its two bodies (`super::periodic`).
+                let reach = 2.0 * self.inflated.iter().copied().fold(0.0, f64::max);
+                periodic.images(&b.positions, &self.inflated, reach, &mut self.image_centres, &mut self.image_radii, &mut self.image_origin);
+                let origin = &self.image_origin;
+                self.sweep.pairs(&self.image_centres, &self.image_radii, |i, j| origin[i] == origin[j] || fixed[origin[i]] && fixed[origin[j]], &mut self.index_pairs);
+                for pair in &mut self.index_pairs {
+                    let (i, j) = (origin[pair.0], origin[pair.1]);
+                    *pair = (i.min(j), i.max(j));
+                }
+                self.index_pairs.sort_unstable();
+                self.index_pairs.dedup();
+            }
+        }
         self.candidate_keys.clear();
         self.candidate_keys.extend(self.index_pairs.iter().map(|&(i, j)| (b.ids[i], i, Contactee::Body(b.ids[j]), j)));
         self.pairs.merge(&self.candidate_keys, &mut self.scratch_pairs);
