@@ -48,6 +48,7 @@ fn main() {
         gravity: 9.81,
         seed,
         contact_energy: rockfrag_core::contact::ContactEnergy::Depth,
+        periodic: false,
     };
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
     let clock = Instant::now();

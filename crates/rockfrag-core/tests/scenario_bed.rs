@@ -2,7 +2,7 @@
 //! and depositing it again with the same seed gives a bit-identical bed, on 1 and on 2 threads.
 use rockfrag_core::geometry::RockParams;
 use rockfrag_core::material::Material;
-use rockfrag_core::dynamics::{BodyDesc, SleepSettings, World};
+use rockfrag_core::dynamics::{BodyDesc, Contactee, SleepSettings, World};
 use rockfrag_core::math::Vec3;
 use rockfrag_core::scenario::{deposit_bed, rest_bed, BedSpec, Deposit, DepositSettings};
 
@@ -24,6 +24,7 @@ fn spec() -> BedSpec {
         gravity: 9.81,
         seed: 42,
         contact_energy: rockfrag_core::contact::ContactEnergy::Depth,
+        periodic: false,
     }
 }
 
@@ -129,4 +130,45 @@ fn a_bed_rested_with_its_contact_history_restarts_in_balance() {
     let ((moved, speed), (moved_fresh, speed_fresh)) = (run(true), run(false));
     println!("1000 steps undamped: with its history moved {moved:.3e} m, fastest {speed:.3e} m/s; without {moved_fresh:.3e} m, {speed_fresh:.3e} m/s");
     assert!(moved < 1e-4 && speed < 1e-2 && speed_fresh > 10.0 * speed, "{moved} {speed} {speed_fresh}");
+}
+
+/// A periodic cell (`BedSpec::periodic`: no side walls, the lateral boundaries periodic) settles
+/// by the same stages, holds, and keeps its rocks' centroids in the cell; rocks touch across its
+/// boundaries (the contacts a walled cell has with its walls are contacts with the rocks of the
+/// other side); rested with its history, it restarts in balance in a periodic world.
+#[test]
+fn a_periodic_cell_settles_touches_across_its_boundaries_and_restarts_in_balance() {
+    let spec = BedSpec { count: 60, length: 1.0, width: 1.0, periodic: true, ..spec() };
+    let settings = DepositSettings::default();
+    let deposit = deposit_bed(&spec, &settings, &mut |_| Ok(())).unwrap();
+    let (rested, contacts) = rest_bed(&spec, &deposit.bed, &settings, &mut |_| Ok(())).unwrap();
+    let inside = rested.bed.rocks.iter().all(|r| r.position.x.abs() <= 0.5 && r.position.y.abs() <= 0.5);
+    let mut w = World::new(Vec3::new(0.0, 0.0, -spec.gravity));
+    w.set_periodic(Some([spec.length, spec.width])).unwrap();
+    let m = w.add_material(spec.material.clone()).unwrap();
+    let wall = w.add_material(spec.wall_material.clone()).unwrap();
+    w.add_plane(Vec3::ZERO, Vec3::Z, wall);
+    let ids: Vec<u64> = rested.bed.rocks.iter().map(|r| w.add_body(BodyDesc { orientation: r.orientation, ..BodyDesc::new(r.shape.clone(), m, r.position) }).unwrap()).collect();
+    let restored = w.restore_contact_history(&ids, 0, &contacts).unwrap();
+    let positions = w.positions().to_vec();
+    let body = |b: Contactee| match b {
+        Contactee::Body(id) => w.body_index(id),
+        Contactee::Wall(_) => None,
+    };
+    let across = w.contacts().iter().filter_map(|c| Some((w.body_index(c.a)?, body(c.b)?))).filter(|&(i, j)| {
+        let d = positions[i] - positions[j];
+        d.x.abs() > 0.5 || d.y.abs() > 0.5
+    }).count();
+    w.set_sleep(SleepSettings { enabled: false, ..SleepSettings::default() });
+    let (mut moved, mut speed) = (0.0f64, 0.0f64);
+    for _ in 0..20 {
+        w.step(50).unwrap();
+        moved = moved.max(w.positions().iter().zip(&positions).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max));
+        speed = speed.max(w.velocities().iter().map(|v| v.length()).fold(0.0, f64::max));
+    }
+    println!("held {}, {} of {} contacts restored, {across} across the boundaries; 1000 steps undamped: moved {moved:.3e} m, fastest {speed:.3e} m/s; stages {:?}", deposit.held, restored, contacts.len(), deposit.stages.iter().map(|s| (s.stage, s.steps)).collect::<Vec<_>>());
+    assert!(inside, "every centroid in the cell");
+    assert!(across >= 5, "rocks must touch across the boundaries");
+    assert!(restored + 2 >= contacts.len());
+    assert!(moved < 1e-4 && speed < 1e-2, "{moved} {speed}");
 }

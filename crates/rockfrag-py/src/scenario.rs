@@ -128,7 +128,7 @@ pub fn contact_energy(name: &str) -> PyResult<ContactEnergy> {
 
 /// The bed spec of a deposition from the Python arguments.
 #[allow(clippy::too_many_arguments)]
-fn bed_spec(count: usize, particle_size: f64, length: f64, width: f64, material: &PyMaterial, wall_material: &PyMaterial, gravity: f64, seed: u64, rock_params: &Bound<'_, PyDict>, energy: &str) -> PyResult<BedSpec> {
+fn bed_spec(count: usize, particle_size: f64, length: f64, width: f64, material: &PyMaterial, wall_material: &PyMaterial, gravity: f64, seed: u64, rock_params: &Bound<'_, PyDict>, energy: &str, periodic: bool) -> PyResult<BedSpec> {
     Ok(BedSpec {
         count,
         particle_size,
@@ -140,6 +140,7 @@ fn bed_spec(count: usize, particle_size: f64, length: f64, width: f64, material:
         gravity,
         seed,
         contact_energy: contact_energy(energy)?,
+        periodic,
     })
 }
 
@@ -210,10 +211,11 @@ fn deposit_dict<'py>(py: Python<'py>, deposit: &Deposit) -> PyResult<Bound<'py, 
 /// Deposit a rock bed (spec §1.2) and return it as a dict of arrays: vertices (list of (n_i, 3)
 /// body-frame arrays), positions (N, 3), orientations (N, 4) as (w, x, y, z), height,
 /// packing_fraction, stages (list of dicts), held; `contact_energy` names the polyhedra's contact
-/// energy ("depth", "smooth", "volume" or "manifold"). The GIL is released while the engine runs;
-/// `progress(dict)` is called every `check_every` steps and Ctrl-C aborts.
+/// energy ("depth", "smooth", "volume" or "manifold"); `periodic`: periodic lateral boundaries of
+/// periods length × width instead of the box's side walls. The GIL is released while the engine
+/// runs; `progress(dict)` is called every `check_every` steps and Ctrl-C aborts.
 #[pyfunction]
-#[pyo3(signature = (count, particle_size, length, width, material, wall_material, gravity, seed, rock_params, settings, progress = None, contact_energy = "depth"))]
+#[pyo3(signature = (count, particle_size, length, width, material, wall_material, gravity, seed, rock_params, settings, progress = None, contact_energy = "depth", periodic = false))]
 #[allow(clippy::too_many_arguments)]
 fn deposit_bed<'py>(
     py: Python<'py>,
@@ -229,8 +231,9 @@ fn deposit_bed<'py>(
     settings: &Bound<'py, PyDict>,
     progress: Option<Py<PyAny>>,
     contact_energy: &str,
+    periodic: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let spec = bed_spec(count, particle_size, length, width, material, wall_material, gravity, seed, rock_params, contact_energy)?;
+    let spec = bed_spec(count, particle_size, length, width, material, wall_material, gravity, seed, rock_params, contact_energy, periodic)?;
     let settings = deposit_settings(settings)?;
     let deposit = with_progress(py, progress, |report| core_deposit_bed(&spec, &settings, report))?;
     deposit_dict(py, &deposit)
@@ -238,7 +241,7 @@ fn deposit_bed<'py>(
 
 /// The bed given by `inputs`, the dict of what it was deposited from (the Python `Bed.inputs`:
 /// count, particle_size, length, width, gravity, seed, rock_params, settings and, when not the
-/// default "depth", contact_energy), its materials, and
+/// default "depth", contact_energy; when true, periodic), its materials, and
 /// its arrays (`vertices`: list of (n_i, 3) body-frame arrays, `positions` (N, 3),
 /// `orientations` (N, 4) as (w, x, y, z)): its spec, its deposition settings and its rocks.
 fn given_bed(
@@ -256,7 +259,11 @@ fn given_bed(
         Some(name) => name.extract()?,
         None => ContactEnergy::default().name().to_string(),
     };
-    let spec = bed_spec(item("count")?.extract()?, particle_size, length, width, material, wall_material, item("gravity")?.extract()?, item("seed")?.extract()?, rock_params.cast()?, &energy)?;
+    let periodic: bool = match inputs.get_item("periodic")? {
+        Some(flag) => flag.extract()?,
+        None => false,
+    };
+    let spec = bed_spec(item("count")?.extract()?, particle_size, length, width, material, wall_material, item("gravity")?.extract()?, item("seed")?.extract()?, rock_params.cast()?, &energy, periodic)?;
     let settings = deposit_settings(item("settings")?.cast()?)?;
     let (positions, orientations) = (vec3_rows("positions", positions)?, orientations.as_array());
     if vertices.len() != positions.len() || orientations.shape() != [positions.len(), 4] {

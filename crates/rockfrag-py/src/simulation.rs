@@ -147,6 +147,19 @@ impl PySimulation {
         Ok(())
     }
 
+    /// Periodic lateral boundaries of periods `lengths` = [L_x, L_y] (m, 0: that axis not
+    /// periodic), or None for none (`rockfrag_core::dynamics::periodic`).
+    #[pyo3(signature = (lengths))]
+    fn set_periodic(&mut self, lengths: Option<[f64; 2]>) -> PyResult<()> {
+        self.sim.world.set_periodic(lengths).map_err(value_error)
+    }
+
+    /// The periods [L_x, L_y] of the periodic lateral boundaries, or None.
+    #[getter]
+    fn periodic(&self) -> Option<[f64; 2]> {
+        self.sim.world.periodic().map(|p| p.lengths)
+    }
+
     /// Take `n` steps (the GIL is released meanwhile). An engine failure (e.g. instability)
     /// raises ValueError; the state before the failing step is kept.
     fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {

@@ -26,6 +26,10 @@ pub struct BedSpec {
     pub seed: u64,
     /// The polyhedra's contact energy the bed is settled with (that of the impact that follows).
     pub contact_energy: ContactEnergy,
+    /// Periodic lateral boundaries of periods `length` × `width` instead of the box's side walls
+    /// (`dynamics::periodic`): the bed is a cell of an unbounded bed, which tiles by translation
+    /// without seams (each rock's neighbours across a boundary are those of the cell).
+    pub periodic: bool,
 }
 
 /// How the bed is settled (see the module documentation for each speed-up).

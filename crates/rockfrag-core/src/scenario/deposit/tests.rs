@@ -65,6 +65,7 @@ fn one_rock() -> BedSpec {
         gravity: 9.81,
         seed: 0,
         contact_energy: crate::contact::ContactEnergy::Depth,
+        periodic: false,
     }
 }
 

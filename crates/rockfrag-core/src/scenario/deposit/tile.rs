@@ -103,6 +103,9 @@ pub fn tile_bed(cell_spec: &BedSpec, cell: &Bed, tiles: [usize; 2], settings: &D
             return Err(format!("bed.tile = [{}, {}] is not allowed: tile {} of it = {n}; each must be a whole number in [1, {MAX_TILES}]", tiles[0], tiles[1], ["along x", "along y"][k]));
         }
     }
+    if cell_spec.periodic {
+        return Err("bed.tile of a periodic cell: it is tiled by translation (rockfrag.bed), not by mirror images".into());
+    }
     let spec = tiled_spec(cell_spec, tiles);
     validate_spec(&spec)?;
     settings.validate()?;
@@ -207,6 +210,7 @@ mod tests {
             gravity: 9.81,
             seed: 0,
             contact_energy: crate::contact::ContactEnergy::Depth,
+            periodic: false,
         };
         let err = tile_bed(&spec, &cell, [2, 0], &DepositSettings::default(), &mut |_| Ok(())).unwrap_err();
         assert!(err.contains("bed.tile = [2, 0]") && err.contains("along y"), "{err}");

@@ -31,7 +31,12 @@ pub(super) fn build_world(
     for m in [&spec.material, &spec.wall_material] {
         world.add_material(stage_material(m)).map_err(|e| e.to_string())?;
     }
-    world.add_box(spec.length, spec.width, wall_height, WALL_MATERIAL);
+    if spec.periodic {
+        world.add_plane(Vec3::ZERO, Vec3::Z, WALL_MATERIAL);
+        world.set_periodic(Some([spec.length, spec.width])).map_err(|e| e.to_string())?;
+    } else {
+        world.add_box(spec.length, spec.width, wall_height, WALL_MATERIAL);
+    }
     world.set_sleep(deposition_sleep(spec, settings));
     for r in rocks {
         add_rock(&mut world, r)?;
@@ -56,9 +61,17 @@ pub(super) fn add_rock(world: &mut World, r: &BedRock) -> Result<(), String> {
     world.add_body(desc).map(|_| ()).map_err(|e| e.to_string())
 }
 
-/// The rocks' shapes and poses as the world holds them, in insertion order.
+/// The rocks' shapes and poses as the world holds them, in insertion order; in a periodic world
+/// each centroid wrapped into the cell [−L_x/2, L_x/2) × [−L_y/2, L_y/2) (the box's place).
 pub(super) fn read_rocks(world: &World) -> Result<Vec<BedRock>, String> {
     let (positions, orientations) = (world.positions(), world.orientations());
+    let place = |p: Vec3| match world.periodic() {
+        Some(cell) => {
+            let half = 0.5 * Vec3::new(cell.lengths[0], cell.lengths[1], 0.0);
+            cell.wrap(p + half) - half
+        }
+        None => p,
+    };
     world
         .body_ids()
         .iter()
@@ -66,7 +79,7 @@ pub(super) fn read_rocks(world: &World) -> Result<Vec<BedRock>, String> {
             let (Some(k), Some(shape)) = (world.body_index(id), world.shape(id)) else {
                 return Err(format!("bed deposition: body {id} vanished from the world"));
             };
-            Ok(BedRock { shape: shape.clone(), position: positions[k], orientation: orientations[k] })
+            Ok(BedRock { shape: shape.clone(), position: place(positions[k]), orientation: orientations[k] })
         })
         .collect()
 }
