@@ -98,6 +98,12 @@ class Bed:
         return float(self.inputs["width"])
 
     @property
+    def periodic(self) -> bool:
+        """Whether the bed is a cell of periodic lateral boundaries (periods length x width, no
+        side walls: ``rockfrag_core::dynamics::periodic``) instead of a box."""
+        return bool(self.inputs.get("periodic", False))
+
+    @property
     def particle_size(self) -> float:
         """Rock size d (volume-equivalent diameter), m."""
         return float(self.inputs["particle_size"])
@@ -214,7 +220,8 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
                 rock_params: dict | None = None, settings: dict | None = None,
                 cache_dir: str | os.PathLike | None = None,
                 progress: Callable[[dict], None] | None = None,
-                tile: tuple[int, int] | None = None, contact_energy: str = "depth") -> Bed:
+                tile: tuple[int, int] | None = None, contact_energy: str = "depth",
+                periodic: bool = False) -> Bed:
     """Deposit ``count`` rocks of size ``particle_size`` (m) in a ``length`` x ``width`` box.
 
     Parameters
@@ -248,7 +255,8 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
         rocks, asleep, fixed)
         every ``check_every`` steps; raising in it aborts the deposition.
     tile : (nx, ny), optional
-        Make the bed by mirror tiling (``rockfrag_core::scenario::tile_bed``): deposit a cell of
+        Make the bed by tiling a cell; with ``periodic``, by translation (:func:`_translated_bed`:
+        exact, no relax), else by mirror tiling (``rockfrag_core::scenario::tile_bed``): deposit a cell of
         ``length/nx`` x ``width/ny`` with ``ceil(count / (nx·ny))`` rocks (cached on its own, as
         any bed of those inputs), repeat it nx x ny times by mirror images across its side walls,
         then relax and hold the whole bed with ``settings``. The bed has ``nx·ny`` times the cell's
@@ -259,15 +267,20 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
         ``"depth"``, the default, ``"smooth"``, ``"volume"`` or ``"manifold"``; use the one of the impact that
         follows). It enters the inputs, and so the cache key, only when not ``"depth"``: the
         beds deposited before it could be chosen keep their keys.
+    periodic : bool
+        Periodic lateral boundaries of periods ``length`` x ``width`` instead of the box's side
+        walls (``rockfrag_core::dynamics::periodic``): the bed is a cell of an unbounded bed, with
+        its centroids in the box's place. In the inputs (and the cache key) only when true.
 
     Returns
     -------
     Bed
     """
     if tile is not None:
-        return _tiled_bed(count, particle_size, length, width, material, seed, wall_material=wall_material,
-                          gravity=gravity, rock_params=rock_params, settings=settings, cache_dir=cache_dir,
-                          progress=progress, tile=tile, contact_energy=contact_energy)
+        tiled = _translated_bed if periodic else _tiled_bed
+        return tiled(count, particle_size, length, width, material, seed, wall_material=wall_material,
+                     gravity=gravity, rock_params=rock_params, settings=settings, cache_dir=cache_dir,
+                     progress=progress, tile=tile, contact_energy=contact_energy)
     material = material if material is not None else Material.ore()
     if wall_material is None:
         wall_material = Material.steel().replace(stiffness_scale=material.stiffness_scale)
@@ -278,9 +291,11 @@ def deposit_bed(count: int, particle_size: float, length: float, width: float,
               "settings": _resolved("settings", DEPOSIT_DEFAULTS, settings), "seed": int(seed)}
     if contact_energy != "depth":
         inputs["contact_energy"] = str(contact_energy)
+    if periodic:
+        inputs["periodic"] = True
     return _cached(inputs, cache_dir, lambda: _core.deposit_bed(
         int(count), float(particle_size), float(length), float(width), material, wall_material, float(gravity),
-        int(seed), inputs["rock_params"], inputs["settings"], progress, contact_energy))
+        int(seed), inputs["rock_params"], inputs["settings"], progress, contact_energy, bool(periodic)))
 
 
 def _cached(inputs: dict, cache_dir, make: Callable[[], dict], stages: Callable[[list], list] = list) -> Bed:
@@ -335,6 +350,54 @@ def _tiled_bed(count: int, particle_size: float, length: float, width: float, ma
 
     def stages(tiled: list) -> list:
         return [{**s, "part": "cell"} for s in cell.stages] + [{**s, "part": "tiled"} for s in tiled]
+    return _cached(inputs, cache_dir, make, stages)
+
+
+def _translated_bed(count: int, particle_size: float, length: float, width: float, material: Material | None,
+                    seed: int, *, wall_material, gravity, rock_params, settings, cache_dir, progress,
+                    tile: tuple[int, int], contact_energy: str) -> Bed:
+    """:func:`deposit_bed` with ``tile`` and ``periodic``: the periodic cell of ``length/nx`` x
+    ``width/ny`` deposited (or loaded) and rested with its contact history (:func:`rest_bed`), then
+    repeated nx x ny times by translation, its contacts with it. Every rock of the tiled bed has
+    the neighbours, overlaps and tangential springs of its original in the cell (a contact across
+    the cell's boundary joins the copies in neighbouring tiles, and across the tiled bed's own
+    boundary, which is periodic with periods length x width), so it starts in the cell's balance
+    without a relax or a hold of its own (tested in tests/test_bed_periodic.py). Tile (i, j) is
+    moved by ((i - (nx - 1)/2) L, (j - (ny - 1)/2) W); its rocks are the cell's, in order, at
+    index (i ny + j) N + k. The stages are the cell's (``"part": "cell"`` and ``"rest"``)."""
+    nx, ny = _tile_counts(tile)
+    cell = deposit_bed(math.ceil(count / (nx * ny)), particle_size, length / nx, width / ny, material, seed,
+                       wall_material=wall_material, gravity=gravity, rock_params=rock_params,
+                       settings=settings, cache_dir=cache_dir, progress=progress, contact_energy=contact_energy,
+                       periodic=True)
+    cell = rest_bed(cell, cache_dir, progress)
+    inputs = {**cell.inputs, "count": int(count), "length": float(length), "width": float(width),
+              "tile": [nx, ny], "rest": True}
+    n, cl, cw = cell.count, cell.length, cell.width
+    offsets = np.array([((i - 0.5 * (nx - 1)) * cl, (j - 0.5 * (ny - 1)) * cw, 0.0)
+                        for i in range(nx) for j in range(ny)])
+    pairs, springs = cell.contacts["pairs"], cell.contacts["springs"]
+    rocks = pairs[:, 1] >= 0
+    # The tile of b's image nearest to a, relative to a's: a contact across the cell's boundary.
+    p = np.asarray(cell.positions)
+    b = np.where(rocks, pairs[:, 1], 0)
+    step = np.rint((p[pairs[:, 0], :2] - p[b, :2]) / (cl, cw)).astype(np.int64)
+
+    def make() -> dict:
+        tiled_pairs = []
+        for i in range(nx):
+            for j in range(ny):
+                t = i * ny + j
+                tb = ((i + step[:, 0]) % nx) * ny + (j + step[:, 1]) % ny
+                tiled_pairs.append(np.column_stack([t * n + pairs[:, 0], np.where(rocks, tb * n + pairs[:, 1], pairs[:, 1])]))
+        return {"vertices": [np.asarray(v) for _ in range(nx * ny) for v in cell.vertices],
+                "positions": (p[None, :, :] + offsets[:, None, :]).reshape(-1, 3),
+                "orientations": np.tile(np.asarray(cell.orientations), (nx * ny, 1)),
+                "height": cell.height, "packing_fraction": cell.packing_fraction, "stages": [], "held": True,
+                "contact_pairs": np.concatenate(tiled_pairs), "contact_springs": np.tile(springs, (nx * ny, 1))}
+
+    def stages(_: list) -> list:
+        return [{**s, "part": s.get("part", "cell")} for s in cell.stages]
     return _cached(inputs, cache_dir, make, stages)
 
 

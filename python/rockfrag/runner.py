@@ -138,7 +138,8 @@ def deposit(scenario: Scenario, cache_dir: str | os.PathLike | None = None, prog
                       scenario["bed.width"], rock_material(scenario), bed_seed(scenario),
                       wall_material=wall_material(scenario), gravity=scenario["drop.gravity"],
                       rock_params=rock_params(scenario, "bed"), cache_dir=cache, progress=progress,
-                      tile=scenario["bed.tile"], contact_energy=scenario["solver.contact_energy"])
+                      tile=scenario["bed.tile"], contact_energy=scenario["solver.contact_energy"],
+                      periodic=scenario["bed.periodic"])
     history = scenario["bed.contact_history"]
     if history if history is not None else scenario["bed.start_asleep"]:
         return rest_bed(bed, cache, progress)

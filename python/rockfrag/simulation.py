@@ -82,7 +82,9 @@ class Simulation:
         """Add the rocks of a settled bed at rest (and, with ``walls``, its box); return their ids.
 
         ``material`` defaults to the bed's own; the box gets the bed's wall material and is
-        ``wall_height`` high (default twice the bed height). A bed with its contact history
+        ``wall_height`` high (default twice the bed height). A periodic bed (``Bed.periodic``) gets,
+        with ``walls``, its floor and periodic lateral boundaries of its periods instead of the box
+        (:meth:`set_periodic`). A bed with its contact history
         (``Bed.contacts``, from :func:`rockfrag.bed.rest_bed`) gets it back
         (``rockfrag_core`` ``World::restore_contact_history``: the contacts' tangential springs),
         so it starts in balance where it stopped; without it every contact starts with no
@@ -93,7 +95,10 @@ class Simulation:
         """
         material = material if material is not None else bed.material
         first_wall = self._sim.wall_count
-        if walls:
+        if walls and bed.periodic:
+            self.add_plane((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), bed.wall_material)
+            self.set_periodic((bed.length, bed.width))
+        elif walls:
             self.add_box(bed.length, bed.width, wall_height or 2.0 * bed.height, bed.wall_material)
         ids = [self._sim.add_body(np.ascontiguousarray(v, dtype=np.float64), material, tuple(p), tuple(q),
                                   (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), False, bool(breakable))
@@ -106,6 +111,19 @@ class Simulation:
         if asleep:
             self._sim.start_asleep(ids)
         return np.asarray(ids, dtype=np.uint64)
+
+    def set_periodic(self, lengths: tuple[float, float] | None) -> None:
+        """Periodic lateral boundaries of periods ``lengths`` = (L_x, L_y), m (0: that axis not
+        periodic), or None: a pair of bodies meets through the image of the second nearest to
+        the first (``rockfrag_core::dynamics::periodic``). Every period must exceed twice the
+        largest pair reach (the next step says so otherwise)."""
+        self._sim.set_periodic(None if lengths is None else [float(lengths[0]), float(lengths[1])])
+
+    @property
+    def periodic(self) -> tuple[float, float] | None:
+        """The periods (L_x, L_y) of the periodic lateral boundaries, or None."""
+        p = self._sim.periodic
+        return None if p is None else (float(p[0]), float(p[1]))
 
     # -- running ------------------------------------------------------------------------
     def step(self, n: int = 1) -> None:

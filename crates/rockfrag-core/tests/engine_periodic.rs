@@ -89,6 +89,8 @@ fn a_period_too_short_for_the_bodies_is_refused() {
     w.set_periodic(Some([0.3, 0.0])).unwrap();
     let m = w.add_material(material(0.38, 0.59, 1e-2)).unwrap();
     w.add_body(body(random_rock(3, 0.2), m, Vec3::ZERO, Vec3::ZERO)).unwrap();
+    w.step(1).unwrap(); // one body touches no image of itself
+    w.add_body(body(random_rock(4, 0.2), m, Vec3::new(0.0, 0.5, 0.0), Vec3::ZERO)).unwrap();
     let message = w.step(1).unwrap_err().to_string();
     println!("{message}");
     assert!(message.contains("periodic length") && message.contains("along x"));

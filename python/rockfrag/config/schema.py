@@ -180,6 +180,11 @@ KEYS: tuple[Key, ...] = (
         "seed, so beds of several sizes share their rocks (default: no tiling by size; not with "
         "bed.tile)", POSITIVE,
         nullable=True, recorded_when_given=True),
+    Key("bed", "periodic", bool, False, "-", "periodic lateral boundaries of periods bed.length × "
+        "bed.width instead of the box's side walls, in the deposition and the impact (a cell of an unbounded "
+        "bed: no wall effects); with bed.tile or bed.tile_cell the periodic cell is tiled by translation, "
+        "exactly, with its contact history (docs/scenarios.md, \"Periodic beds\")",
+        recorded_when_given=True),
     Key("bed", "start_asleep", bool, False, "-", "the bed rocks start asleep with the forces of their "
         "contacts: not integrated until an awake body faster than 1 cm/s touches one or its forces change "
         "by half its weight (false: they start awake)",

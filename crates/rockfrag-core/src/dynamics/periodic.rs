@@ -12,8 +12,9 @@
 //! image (velocities are the same in every image). Positions are not wrapped: a body that leaves
 //! the cell goes on with its own coordinates, and its pairs find it through the image. That is
 //! exact while no body can touch two images of another at once, i.e. while every period exceeds
-//! twice the largest reach of a pair, 2 (r_i + r_j)(1 + Verlet margin), checked at every rebuild
-//! of the pairs ([`Periodic::check`]).
+//! twice the largest reach of a pair, 2 (r_1 + r_2)(1 + Verlet margin) with r_1, r_2 the two
+//! largest bounding radii, checked whenever the bodies change ([`Periodic::check`]).
+
 //!
 //! The broad phase sees the cell: every centre wrapped into [0, L), plus a copy shifted by ∓L of
 //! each one within the largest pair reach of a boundary (and of a corner), so that the one
@@ -26,6 +27,13 @@ use crate::math::Vec3;
 pub struct Periodic {
     /// L_x, L_y (m), each 0 (not periodic) or positive.
     pub lengths: [f64; 2],
+}
+
+/// The largest reach of a pair of two different bodies among `radii`: the sum of the two
+/// largest (the largest alone for one body).
+pub fn largest_pair_reach(radii: &[f64]) -> f64 {
+    let (first, second) = radii.iter().fold((0.0f64, 0.0f64), |(a, b), &r| if r > a { (r, a) } else { (a, b.max(r)) });
+    first + second
 }
 
 /// The shift k L (k integer) nearest to `d` on an axis of period `l` (0 for l = 0).
@@ -111,5 +119,7 @@ mod tests {
         assert!(p.check(0.9).is_none());
         assert!(p.check(1.0).unwrap().contains("along x"));
         assert!(Periodic { lengths: [0.0, 3.0] }.check(1.2).is_none());
+        assert_eq!(largest_pair_reach(&[0.1, 0.7, 0.2, 0.5]), 1.2);
+        assert_eq!(largest_pair_reach(&[0.3]), 0.3);
     }
 }

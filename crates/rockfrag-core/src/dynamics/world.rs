@@ -318,7 +318,7 @@ impl World {
     /// A period too short for the bodies (`Periodic::check`) is the next step's error.
     fn check_periods(&mut self) {
         let Some(periodic) = self.periodic else { return };
-        let reach = 2.0 * (1.0 + self.margin_fraction) * self.bodies.radii.iter().copied().fold(0.0, f64::max);
+        let reach = (1.0 + self.margin_fraction) * super::periodic::largest_pair_reach(&self.bodies.radii);
         if let Some(problem) = periodic.check(reach) {
             self.pending_error = Some(EngineError::InvalidInput { name: "periodic length", value: problem, allowed: "above twice the largest pair reach, so that no body touches two images of another" });
         }

@@ -146,7 +146,7 @@ impl World {
             Some(periodic) => {
                 // The cell with the images near its boundaries; a pair found through an image is
                 // the pair of its two bodies (`super::periodic`).
-                let reach = 2.0 * self.inflated.iter().copied().fold(0.0, f64::max);
+                let reach = super::periodic::largest_pair_reach(&self.inflated);
                 periodic.images(&b.positions, &self.inflated, reach, &mut self.image_centres, &mut self.image_radii, &mut self.image_origin);
                 let origin = &self.image_origin;
                 self.sweep.pairs(&self.image_centres, &self.image_radii, |i, j| origin[i] == origin[j] || fixed[origin[i]] && fixed[origin[j]], &mut self.index_pairs);
