@@ -54,6 +54,21 @@ def _read_outcome(run_dir: Path) -> dict:
         raise ValueError(f"{path}: not a result.json with an 'outcome' ({exc})") from None
 
 
+def _run_scenarios(meta: dict, run_ids) -> list | None:
+    """Each run's scenario, rebuilt from the sweep file kept in sweep.json (the grid and the seeds
+    fix every run): the values of keys that were not swept, so that a sweep's compact results
+    (runs.parquet and sweep.json, without the run directories) can be analysed on their own.
+    None when sweep.json has no sweep file this version reads, or a run is not of its grid."""
+    from rockfrag.config import ConfigError, SweepSpec
+    try:
+        spec = SweepSpec.from_dict(meta["sweep_file"])
+    except (KeyError, TypeError, ConfigError):
+        return None
+    by_id = {r.run_id: r.scenario for r in spec.runs()}
+    found = [by_id.get(i) for i in run_ids]
+    return None if any(sc is None for sc in found) else found
+
+
 def read_sweep(sweep_dir) -> Sweep:
     """Read ``SWEEP_DIR/runs.parquet`` (:func:`rockfrag.load_sweep`) and ``sweep.json`` for the analysis.
 
@@ -88,10 +103,13 @@ def read_sweep(sweep_dir) -> Sweep:
     runs["run_dir"] = [path / p for p in runs["path"]]
     runs["broke"] = runs["broke"].astype(bool)
     outcomes = None
+    scenarios = _run_scenarios(meta, runs["run_id"])
     for key, outcome_key in _GRID_KEYS.items():
         name = "bed_size" if key == "bed.particle_size" else outcome_key
         if key in runs.columns:
             runs[name] = runs[key].astype(float)
+        elif scenarios is not None:
+            runs[name] = [float(sc[key]) for sc in scenarios]
         else:
             if outcomes is None:
                 outcomes = [_read_outcome(d) for d in runs["run_dir"]]
