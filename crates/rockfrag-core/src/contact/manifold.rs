@@ -337,7 +337,7 @@ mod tests {
     /// The manifold of a and b after one evaluation from a fresh cache, and the contact.
     fn evaluate(a: Placed, b: Placed, cache: &mut PairCache) -> (ContactGeometry, Manifold) {
         let g = polyhedron_contact(a, b, cache, ContactEnergy::Manifold).expect("touching");
-        (g, cache.manifold)
+        (g, **cache.manifold.as_ref().expect("a manifold pair"))
     }
 
     #[test]
@@ -355,7 +355,7 @@ mod tests {
             assert!((r.force - 1e3).abs() < 1e-6 && (r.point - Vec3::new(0.3, -0.4, 0.5 - 5e-4)).length() < 1e-12, "{r:?}");
             assert!((g.normal - Vec3::Z * sign).length() < 1e-12 && (g.overlap - 1e-3).abs() < 1e-12 && (g.point - r.point).length() < 1e-12, "{g:?}");
             // Unloading to 0.9 mm: every point on its unloading line, K_nu (d − δ_0).
-            let mut cache = PairCache { manifold: m, ..PairCache::default() };
+            let mut cache = PairCache { manifold: Some(Box::new(m)), ..PairCache::default() };
             let (_, mut m) = both(at(0.9e-3), sign, &mut cache);
             let r = m.respond(&k);
             assert!((r.force - 4e6 * (0.9e-3 - 0.75e-3)).abs() < 1e-6, "{r:?}");

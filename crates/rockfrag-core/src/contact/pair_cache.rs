@@ -1,8 +1,9 @@
 //! What the narrow phase keeps of a body pair between steps: the cached axis and clearance,
 //! the facet of the feature walk, the kept facet with its certificate, the kept faces of the
-//! contact point, the kept support vertices of the separating-axis test and the contact
-//! manifold's points with their histories (which the contact laws update). Each stage of
-//! `polyhedron_contact` reads and writes its part.
+//! contact point, the kept support vertices of the separating-axis test and, for
+//! `ContactEnergy::Manifold` only, the contact manifold's points with their histories (which
+//! the contact laws update), in a box of their own. Each stage of `polyhedron_contact` reads
+//! and writes its part.
 use super::facet::Feature;
 use super::kept_faces::KeptFaces;
 use super::kept_facet::KeptFacet;
@@ -11,7 +12,7 @@ use super::manifold::Manifold;
 use crate::math::Vec3;
 
 /// Per-pair data a narrow phase keeps between steps.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct PairCache {
     /// Last known contact normal or separating axis (world frame, a -> b); zero if unknown.
     pub axis: Vec3,
@@ -38,6 +39,10 @@ pub struct PairCache {
     pub faces: KeptFaces,
     /// The support vertices of a and b along the cached axis, kept while the pair is apart.
     pub supports: [KeptSupport; 2],
-    /// The contact manifold's points and their histories (`ContactEnergy::Manifold`).
-    pub manifold: Manifold,
+    /// The contact manifold's points and their histories (`ContactEnergy::Manifold`), boxed:
+    /// `None` for every pair of the other energies, which carry a pointer instead of the
+    /// manifold's 1168 bytes (issue #15: a pair cache of 3016 bytes without the box, 1856 with
+    /// it). Made at the pair's first manifold contact and kept (emptied while the pair is
+    /// apart) until the pair leaves the list, so that no step allocates once the pair exists.
+    pub manifold: Option<Box<Manifold>>,
 }

@@ -145,7 +145,7 @@ fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: Op
 fn overlap_and_force(a: Placed, b: Placed, depth: ContactGeometry, face: Option<(bool, usize)>, cache: &mut PairCache, energy: ContactEnergy) -> Option<ContactGeometry> {
     match energy {
         ContactEnergy::Volume => volume_contact(a, b, depth.normal, depth.point),
-        ContactEnergy::Manifold => Some(manifold_contact(a, b, depth, face, &mut cache.aligned, &mut cache.faces, &mut cache.manifold)),
+        ContactEnergy::Manifold => Some(manifold_contact(a, b, depth, face, &mut cache.aligned, &mut cache.faces, cache.manifold.get_or_insert_with(Box::default))),
         _ => Some(energy.contact(clipped_centre(a, b, depth.normal, face, &mut cache.aligned, &mut cache.faces), depth)),
     }
 }
@@ -285,7 +285,7 @@ mod tests {
             position += Vec3::new(speed, 0.5 * speed, 0.0);
             angle += 300.0 * speed;
             let b = placed(&rb, position, Rot3::from_rotation_x(angle));
-            let mut fresh = cache;
+            let mut fresh = cache.clone();
             (fresh.kept, fresh.faces, fresh.aligned) = Default::default();
             let (before_kept, before_faces, before_feature) = (cache.kept, cache.faces, cache.feature);
             let kept = polyhedron_contact(a, b, &mut cache, ContactEnergy::Depth);

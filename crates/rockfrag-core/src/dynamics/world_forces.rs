@@ -253,7 +253,7 @@ impl World {
         let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, charge_newborns: self.charge_newborns, dt, contact_damping: self.contact_damping, periodic };
         each_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, p, gate, cache| {
             if gate.evaluated {
-                apply_laws(&cx, p, Some(&mut cache.manifold));
+                apply_laws(&cx, p, cache.manifold.as_deref_mut());
             }
         });
         each_mut(&mut self.wall_pairs.states, |_, p| {
