@@ -18,7 +18,7 @@ pub enum Contactee {
 /// State of one candidate pair (body a, contactee b): what the contact laws and the
 /// accumulation read and write. The narrow phase's cache of the pair lies in its own array
 /// beside it ([`PairList`]), so that the accumulation's pass streams through these alone; the
-/// laws' pass also reads the cache's contact manifold (`PairCache::manifold`, empty unless the
+/// laws' pass also reads the cache's contact manifold (`PairCache::manifold`, `None` unless the
 /// narrow phase is `ContactEnergy::Manifold`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PairState {
@@ -166,30 +166,44 @@ impl<C: Default> PairList<C> {
     }
 
     /// Rebuild the list as the sorted list `keys` ((a id, a index, contactee, b index)),
-    /// keeping the state and cache of every pair present in both (both sorted by key).
-    /// `scratch` is reused.
-    pub fn merge(&mut self, keys: &[(u64, usize, Contactee, usize)], scratch: &mut PairList<C>) {
-        scratch.states.clear();
-        scratch.caches.clear();
-        let mut old = self.states.drain(..).zip(self.caches.drain(..)).peekable();
-        for &(a, ia, b, ib) in keys {
-            while old.peek().is_some_and(|(p, _)| p.key() < (a, b)) {
-                old.next();
+    /// keeping the state and cache of every pair present in both (both sorted by key), in
+    /// place: the surviving pairs are moved down over the dropped ones, in order, then, from the
+    /// back, each up to the position of its key (never down: the survivors are a subsequence of
+    /// `keys`), the other keys getting fresh pairs. No second list: the pairs take the memory
+    /// of the longer of the two lists, not of both (issue #15).
+    pub fn merge(&mut self, keys: &[(u64, usize, Contactee, usize)]) {
+        let key = |k: usize| (keys[k].0, keys[k].2);
+        let (mut kept, mut k) = (0, 0);
+        for j in 0..self.states.len() {
+            let old = self.states[j].key();
+            while k < keys.len() && key(k) < old {
+                k += 1;
             }
-            let (state, cache) = match old.peek() {
-                Some((p, _)) if p.key() == (a, b) => {
-                    let (mut s, cache) = old.next().unwrap();
-                    s.ia = ia;
-                    s.ib = ib;
-                    (s, cache)
-                }
-                _ => (PairState::new(a, b, ia, ib), C::default()),
-            };
-            scratch.states.push(state);
-            scratch.caches.push(cache);
+            if k < keys.len() && key(k) == old {
+                self.states.swap(kept, j);
+                self.caches.swap(kept, j);
+                kept += 1;
+                k += 1;
+            }
         }
-        drop(old);
-        std::mem::swap(self, scratch);
+        self.states.truncate(kept);
+        self.caches.truncate(kept);
+        // From here on the positions from `survivors` to the key being placed hold placeholders.
+        self.states.resize_with(keys.len(), || PairState::new(0, Contactee::Wall(0), 0, 0));
+        self.caches.resize_with(keys.len(), C::default);
+        let mut survivors = kept;
+        for (k, &(a, ia, b, ib)) in keys.iter().enumerate().rev() {
+            if survivors > 0 && self.states[survivors - 1].key() == (a, b) {
+                survivors -= 1;
+                self.states.swap(survivors, k);
+                self.caches.swap(survivors, k);
+                let s = &mut self.states[k];
+                (s.ia, s.ib) = (ia, ib);
+            } else {
+                self.states[k] = PairState::new(a, b, ia, ib);
+                self.caches[k] = C::default();
+            }
+        }
     }
 
     /// Keep the pairs (with their caches) for which `keep` returns true, in order.
@@ -218,11 +232,30 @@ mod tests {
         pairs.states[1].loading_work = 5.0;
         pairs.states[2].loading_work = 7.0;
         let keys = [(1, 0, Contactee::Body(3), 1), (2, 0, Contactee::Wall(0), 0), (4, 1, Contactee::Body(5), 2)];
-        pairs.merge(&keys, &mut PairList::default());
+        pairs.merge(&keys);
         let works: Vec<f64> = pairs.states.iter().map(|p| p.loading_work).collect();
         assert_eq!(works, vec![5.0, 7.0, 0.0]);
         assert_eq!(pairs.caches, vec![2, 3, 0], "caches travel with their pairs, new ones are fresh");
         assert_eq!((pairs.states[0].ia, pairs.states[0].ib), (0, 1), "indices refreshed");
+    }
+
+    #[test]
+    fn merge_in_place_is_a_merge_into_a_new_list() {
+        // Pairs dropped and added at the front, in the middle and at the back, the list growing
+        // and shrinking: each kept pair's state and cache at its key's position, fresh ones
+        // elsewhere, as a lookup of every key in the old list gives.
+        let pair = |a: u64| (a, a as usize, Contactee::Body(a + 100), a as usize + 1);
+        for (old, new) in [(vec![1, 2, 3, 5, 8, 9], vec![0, 2, 4, 5, 6, 7, 9, 10]), (vec![0, 1, 2, 3, 4, 5, 6], vec![3]), (vec![], vec![1, 2]), (vec![4, 5], vec![])] {
+            let states = old.iter().map(|&a| PairState { loading_work: a as f64, ..PairState::new(a, Contactee::Body(a + 100), 0, 0) }).collect();
+            let mut pairs = PairList { states, caches: old.iter().map(|&a| a as u32 + 1000).collect() };
+            let keys: Vec<_> = new.iter().map(|&a| pair(a)).collect();
+            pairs.merge(&keys);
+            let kept = |a: u64| old.contains(&a);
+            assert_eq!(pairs.states.iter().map(|p| p.key()).collect::<Vec<_>>(), keys.iter().map(|k| (k.0, k.2)).collect::<Vec<_>>());
+            assert_eq!(pairs.states.iter().map(|p| p.loading_work).collect::<Vec<_>>(), new.iter().map(|&a| if kept(a) { a as f64 } else { 0.0 }).collect::<Vec<_>>());
+            assert_eq!(pairs.caches, new.iter().map(|&a| if kept(a) { a as u32 + 1000 } else { 0 }).collect::<Vec<_>>());
+            assert!(pairs.states.iter().zip(&keys).all(|(p, k)| (p.ia, p.ib) == (k.1, k.3)), "indices refreshed");
+        }
     }
 
     #[test]

@@ -69,8 +69,6 @@ pub struct World {
     pub(super) gates: Vec<PairGate>,
     /// Body-wall candidate pairs, sorted by (body id, wall), with the vertices near the wall.
     pub(super) wall_pairs: PairList<NearVertices>,
-    pub(super) scratch_pairs: PairList<PairCache>,
-    pub(super) scratch_wall_pairs: PairList<NearVertices>,
     /// The second half's sums of the accumulation.
     pub(super) half_sums: HalfSums,
     pub(super) candidate_keys: Vec<(u64, usize, Contactee, usize)>,
@@ -140,8 +138,6 @@ impl World {
             pairs: PairList::default(),
             gates: Vec::new(),
             wall_pairs: PairList::default(),
-            scratch_pairs: PairList::default(),
-            scratch_wall_pairs: PairList::default(),
             half_sums: HalfSums::default(),
             candidate_keys: Vec::new(),
             index_pairs: Vec::new(),

@@ -160,7 +160,7 @@ impl World {
         }
         self.candidate_keys.clear();
         self.candidate_keys.extend(self.index_pairs.iter().map(|&(i, j)| (b.ids[i], i, Contactee::Body(b.ids[j]), j)));
-        self.pairs.merge(&self.candidate_keys, &mut self.scratch_pairs);
+        self.pairs.merge(&self.candidate_keys);
         self.candidate_keys.clear();
         for i in (0..b.len()).filter(|&i| !b.fixed[i]) {
             for (w, wall) in self.walls.iter().enumerate() {
@@ -169,7 +169,7 @@ impl World {
                 }
             }
         }
-        self.wall_pairs.merge(&self.candidate_keys, &mut self.scratch_wall_pairs);
+        self.wall_pairs.merge(&self.candidate_keys);
         b.anchors.copy_from_slice(&b.positions);
         self.pairs_dirty = false;
     }
