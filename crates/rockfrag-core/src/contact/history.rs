@@ -17,9 +17,9 @@ pub enum Contactee {
 
 /// State of one candidate pair (body a, contactee b): what the contact laws and the
 /// accumulation read and write. The narrow phase's cache of the pair lies in its own array
-/// beside it ([`PairList`]), so that the accumulation's pass streams through these alone; the
-/// laws' pass also reads the cache's contact manifold (`PairCache::manifold`, `None` unless the
-/// narrow phase is `ContactEnergy::Manifold`).
+/// beside it ([`PairList`]), so that the laws' and the accumulation's passes stream through
+/// these alone; the laws' pass also reads the cache's contact manifold of a pair that has one
+/// (`PairCache::manifold`, `ContactEnergy::Manifold` only; `PairGate::manifold`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PairState {
     /// Id of body a (the lower id for body pairs).
@@ -135,12 +135,15 @@ pub struct PairGate {
     pub evaluated: bool,
     /// Whether the pair's last evaluation found it touching (it has a contact geometry).
     pub touching: bool,
+    /// Whether the pair's cache holds a contact manifold (`PairCache::manifold`,
+    /// `ContactEnergy::Manifold`): only then does the laws' pass read the cache.
+    pub manifold: bool,
 }
 
 impl PairGate {
     /// The gate of `p` with narrow-phase cache `cache`.
     pub fn of(p: &PairState, cache: &PairCache) -> Self {
-        PairGate { ia: p.ia as u32, ib: p.ib as u32, clearance: cache.clearance, evaluated: false, touching: p.geometry.is_some() }
+        PairGate { ia: p.ia as u32, ib: p.ib as u32, clearance: cache.clearance, evaluated: false, touching: p.geometry.is_some(), manifold: cache.manifold.is_some() }
     }
 }
 

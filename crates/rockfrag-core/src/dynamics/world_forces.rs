@@ -81,6 +81,7 @@ fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, gat
     };
     gate.clearance = cache.clearance;
     gate.touching = p.geometry.is_some();
+    gate.manifold = cache.manifold.is_some();
 }
 
 /// The velocity of body i's image shifted by `shift` at `point`.
@@ -253,7 +254,9 @@ impl World {
         let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, charge_newborns: self.charge_newborns, dt, contact_damping: self.contact_damping, periodic };
         each_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, p, gate, cache| {
             if gate.evaluated {
-                apply_laws(&cx, p, cache.manifold.as_deref_mut());
+                // The cache is read only for a manifold (the laws of the other pairs read
+                // their states alone).
+                apply_laws(&cx, p, if gate.manifold { cache.manifold.as_deref_mut() } else { None });
             }
         });
         each_mut(&mut self.wall_pairs.states, |_, p| {
