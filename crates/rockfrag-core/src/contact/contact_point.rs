@@ -88,40 +88,13 @@ impl<R: FaceLoop, I: FaceLoop> Faces<'_, R, I> {
                 return false;
             }
         }
-        let centre = self.reference_centre();
-        for k in 0..self.reference_loop.vertex_count() {
-            let (side, offset) = self.side(k, centre);
-            if !polygon.clip_by(side, offset, SIDE_LABEL + k as u16) {
-                return false;
-            }
-        }
-        true
+        self.reference_loop.each_side(self.normal, |k, side, offset| polygon.clip_by(side, offset, SIDE_LABEL + k as u16))
     }
 
     /// The rotation and shift that take the incident body's frame into the reference body's.
     fn incident_frame(&self) -> (Mat3, Vec3) {
         let to_reference = self.reference.orientation.inverse();
         (Mat3::from_quat(to_reference * self.incident.orientation), to_reference * (self.incident.position - self.reference.position))
-    }
-
-    /// The mean of the reference loop's vertices.
-    fn reference_centre(&self) -> Vec3 {
-        let count = self.reference_loop.vertex_count();
-        (0..count).map(|k| self.reference_loop.vertex(k)).fold(Vec3::ZERO, |s, p| s + p) / count as f64
-    }
-
-    /// The reference face's side plane k (through its edge from vertex k to k + 1, `centre`
-    /// its [`Faces::reference_centre`]): the unit outward normal and offset, reference frame.
-    fn side(&self, k: usize, centre: Vec3) -> (Vec3, f64) {
-        let count = self.reference_loop.vertex_count();
-        let p = self.reference_loop.vertex(k);
-        let q = self.reference_loop.vertex((k + 1) % count);
-        let mut side = (q - p).cross(self.normal);
-        if side.dot(centre - p) > 0.0 {
-            side = -side;
-        }
-        let side = side.normalize_or_zero();
-        (side, side.dot(p))
     }
 }
 
