@@ -128,22 +128,24 @@ impl ContactEnergy {
         })
     }
 
-    /// The contact of a touching pair from its clipped points and from the facet's depth δ
-    /// (`depth`: δ along the facet's axis at its witness midpoint).
-    pub fn contact(self, clipped: Option<Clipped>, depth: ContactGeometry) -> ContactGeometry {
+    /// The contact of a touching pair from its clipped points and from the facet's depth δ =
+    /// `overlap` along `normal` at its witness midpoint (`witness`, called only when the contact
+    /// acts there: it costs a segment–segment closest point for an edge pair).
+    pub fn contact(self, clipped: Option<Clipped>, normal: Vec3, overlap: f64, witness: impl FnOnce() -> Vec3) -> ContactGeometry {
+        let depth = |point| ContactGeometry { normal, overlap, point, force_factor: 1.0, couple: Vec3::ZERO, twist_radius: 0.0 };
         match (self, clipped) {
-            (ContactEnergy::Depth, Some(c)) => ContactGeometry { point: c.point, ..depth },
+            (ContactEnergy::Depth, Some(c)) => depth(c.point),
             (ContactEnergy::Smooth, Some(c)) => {
                 let h = c.smooth.overlap();
-                if h < depth.overlap || c.normal.dot(depth.normal) < SMOOTH_TILT.cos() {
-                    depth
-                } else if h <= SMOOTH_CAP * depth.overlap {
+                if h < overlap || c.normal.dot(normal) < SMOOTH_TILT.cos() {
+                    depth(witness())
+                } else if h <= SMOOTH_CAP * overlap {
                     ContactGeometry { normal: c.normal, overlap: h, point: c.point, force_factor: c.smooth.force_factor(), couple: Vec3::ZERO, twist_radius: 0.0 }
                 } else {
-                    ContactGeometry { overlap: SMOOTH_CAP * depth.overlap, force_factor: SMOOTH_CAP, ..depth }
+                    ContactGeometry { overlap: SMOOTH_CAP * overlap, force_factor: SMOOTH_CAP, ..depth(witness()) }
                 }
             }
-            (_, None) | (ContactEnergy::Volume | ContactEnergy::Manifold, _) => depth,
+            (_, None) | (ContactEnergy::Volume | ContactEnergy::Manifold, _) => depth(witness()),
         }
     }
 }

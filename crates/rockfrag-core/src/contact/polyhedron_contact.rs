@@ -94,8 +94,8 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache, energy: C
                 Some((facet, survey)) if (facet.overlap - overlap).abs() <= EPA_AGREEMENT => facet_contact(a, b, &frame, facet, Some(&KeptFacet::new(&frame, &facet, &survey)), cache, energy),
                 _ => {
                     cache.touching = true;
-                    let depth = ContactGeometry { normal, overlap, point: pose_a * ((p1 + p2) * 0.5), force_factor: 1.0, couple: Vec3::ZERO, twist_radius: 0.0 };
-                    overlap_and_force(a, b, depth, None, cache, energy)
+                    let point = pose_a * ((p1 + p2) * 0.5);
+                    overlap_and_force(a, b, normal, overlap, |_| point, None, cache, energy)
                 }
             }
         }
@@ -136,17 +136,22 @@ fn facet_contact(a: Placed, b: Placed, frame: &PairFrame, facet: Facet, kept: Op
         Feature::FaceB(g) => Some((false, g as usize)),
         _ => None,
     };
-    let depth = ContactGeometry { normal, overlap: facet.overlap, point: a.to_world(cache.kept.witness_mid(frame, &facet)), force_factor: 1.0, couple: Vec3::ZERO, twist_radius: 0.0 };
-    overlap_and_force(a, b, depth, face, cache, energy)
+    overlap_and_force(a, b, normal, facet.overlap, |kept| a.to_world(kept.witness_mid(frame, &facet)), face, cache, energy)
 }
 
 /// Stages 5 and 6 of a touching pair: the contact point, the overlap and the force, from the
-/// facet's `depth` (δ along its axis at its witness midpoint) and its face `face` if any.
-fn overlap_and_force(a: Placed, b: Placed, depth: ContactGeometry, face: Option<(bool, usize)>, cache: &mut PairCache, energy: ContactEnergy) -> Option<ContactGeometry> {
+/// facet's depth `overlap` along `normal` at its witness point (`witness` of the pair's kept
+/// facet, computed only if the energy asks for it: `Depth` pushes at the clipped centre
+/// whenever there is one) and its face `face` if any.
+#[allow(clippy::too_many_arguments)]
+fn overlap_and_force(a: Placed, b: Placed, normal: Vec3, overlap: f64, witness: impl FnOnce(&KeptFacet) -> Vec3, face: Option<(bool, usize)>, cache: &mut PairCache, energy: ContactEnergy) -> Option<ContactGeometry> {
     match energy {
-        ContactEnergy::Volume => volume_contact(a, b, depth.normal, depth.point),
-        ContactEnergy::Manifold => Some(manifold_contact(a, b, depth, face, &mut cache.aligned, &mut cache.faces, cache.manifold.get_or_insert_with(Box::default))),
-        _ => Some(energy.contact(clipped_centre(a, b, depth.normal, face, &mut cache.aligned, &mut cache.faces), depth)),
+        ContactEnergy::Volume => volume_contact(a, b, normal, witness(&cache.kept)),
+        ContactEnergy::Manifold => {
+            let depth = ContactGeometry { normal, overlap, point: witness(&cache.kept), force_factor: 1.0, couple: Vec3::ZERO, twist_radius: 0.0 };
+            Some(manifold_contact(a, b, depth, face, &mut cache.aligned, &mut cache.faces, cache.manifold.get_or_insert_with(Box::default)))
+        }
+        _ => Some(energy.contact(clipped_centre(a, b, normal, face, &mut cache.aligned, &mut cache.faces), normal, overlap, || witness(&cache.kept))),
     }
 }
 
