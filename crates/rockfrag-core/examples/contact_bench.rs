@@ -5,8 +5,9 @@
 //! engine's steady state), in 50 batches: the smallest batch's time per call, which the
 //! machine's other load inflates least (short batches, ~1 ms, are less often interrupted).
 //!
-//! `cargo run --release -p rockfrag-core --example contact_bench -- [poses] [calls] [depth]`
-//! (defaults 20 poses, 200 calls, 1e-5 m).
+//! `cargo run --release -p rockfrag-core --example contact_bench -- [poses] [calls] [depth] [energy]`
+//! (defaults 20 poses, 200 calls, 1e-5 m, every contact energy; one energy's name, e.g.
+//! `depth`, times that one alone, for a profile of it).
 use rockfrag_core::contact::shape::ContactShape;
 use rockfrag_core::contact::{ClipNarrowPhase, ContactEnergy, NarrowPhase, PairCache, Placed};
 use rockfrag_core::geometry::{random_rock, RockParams};
@@ -16,8 +17,9 @@ use std::time::Instant;
 fn main() {
     let args: Vec<f64> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
     let (poses, calls, depth) = (args.first().map_or(20, |&x| x as u64), args.get(1).map_or(200, |&x| x as usize), args.get(2).copied().unwrap_or(1e-5));
+    let only = std::env::args().nth(4).map(|name| ContactEnergy::from_name(&name).unwrap_or_else(|e| panic!("{e}")));
     let params = RockParams::default();
-    for energy in ContactEnergy::ALL {
+    for energy in ContactEnergy::ALL.into_iter().filter(|&e| only.is_none_or(|o| o == e)) {
         let narrow = ClipNarrowPhase { energy };
         let (mut total, mut worst, mut touching, mut overlap) = (0.0, 0.0f64, 0, 0.0f64);
         for k in 0..poses {

@@ -47,9 +47,9 @@ fn main() {
     // narrow phase's contact shape, each measured on copies of the rocks' shapes (kept to the
     // end, so that the bodies below do not reuse their memory).
     let start = resident();
-    let polyhedra = shapes.clone();
+    let _polyhedra = shapes.clone();
     let with_polyhedra = resident();
-    let contact_shapes: Vec<_> = shapes.iter().map(|s| ContactShape::new(s).expect("contact shape")).collect();
+    let _contact_shapes: Vec<_> = shapes.iter().map(|s| ContactShape::new(s).expect("contact shape")).collect();
     let with_contact_shapes = resident();
     println!("resident per rock: polyhedron {:.1} KiB, contact shape {:.1} KiB", (with_polyhedra - start) / 1024.0 / rocks as f64, (with_contact_shapes - with_polyhedra) / 1024.0 / rocks as f64);
     let start = resident();
