@@ -8,7 +8,8 @@ cache dir), a D = 1 m ore rock placed centred above it with its lowest point 5 m
 highest bed point, moving down at v = sqrt(2 g h) = 14.007 m/s (h = 10 m). Fixed dt = 1e-5 s
 with stiffness_scale f_s = 0.1 (K_p = f_s E L; the engine refuses a dt above its stability
 bound), no breakage. Only the impact run is timed. Prints the bodies, steps, wall time,
-particle-steps/s and the time per step split by phase; the last line is one JSON object.
+particle-steps/s, the time per step split by phase and the resident memory before and after the
+impact; the last line is one JSON object.
 Wall-clock figures on a shared 2-core machine are noisy: the load average is printed, and the
 process CPU time next to the wall time (with one thread it is the uncontended wall time).
 """
@@ -81,6 +82,14 @@ def _loadavg() -> str:
         return "unknown"
 
 
+def _resident_mib() -> float:
+    """The process's resident memory now (MiB; /proc/self/statm, 4 KiB pages)."""
+    try:
+        return int(Path("/proc/self/statm").read_text().split()[1]) * 4096 / 2**20
+    except OSError:
+        return float("nan")
+
+
 def main(argv=None) -> int:
     args = _parse(argv)
     os.environ["RAYON_NUM_THREADS"] = str(args.threads)  # before the engine's thread pool starts
@@ -103,11 +112,13 @@ def main(argv=None) -> int:
     sim.add_body(block, ore, position=(0.0, 0.0, z), velocity=(0.0, 0.0, -v_imp))
     bodies = len(sim.body_ids)
     steps = int(round(args.duration / sim.dt))
+    resident_before = _resident_mib()
     before = sim.timings()
     t0, c0 = time.perf_counter(), time.process_time()
     sim.step(steps)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     after = sim.timings()
+    resident_after = _resident_mib()
     phases = {k: (after[k] - before[k]) / steps for k in after if k != "steps"}
     rate = bodies * steps / wall
     e = sim.energy()
@@ -119,6 +130,8 @@ def main(argv=None) -> int:
     print(f"wall {wall:.2f} s (CPU {cpu:.2f} s, all threads), {rate:.3e} particle-steps/s, {1e6 * wall / steps:.1f} us/step")
     print(f"awake at the end: {int(np.count_nonzero(~sim.asleep))} of {bodies} bodies; load average {_loadavg()}")
     print("per step: " + ", ".join(f"{k} {1e6 * v:.1f} us" for k, v in phases.items()))
+    print(f"resident memory {resident_before:.1f} MiB before the impact, {resident_after:.1f} MiB after "
+          f"({1024 * resident_after / bodies:.1f} KiB per body, the interpreter included)")
     print(f"block at z = {block_z:.4f} m, vz = {block_vz:.3f} m/s; contacts {len(sim.contacts()['overlaps'])}; "
           f"energy total {e['total']:.6e} J")
     if args.state_out:
@@ -131,7 +144,8 @@ def main(argv=None) -> int:
                       "contact_energy": args.contact_energy,
                       "phase_us_per_step": {k: 1e6 * v for k, v in phases.items()},
                       "block_z_end": float(block_z), "block_vz_end": float(block_vz),
-                      "awake_end": int(np.count_nonzero(~sim.asleep)), "loadavg": _loadavg()}))
+                      "awake_end": int(np.count_nonzero(~sim.asleep)), "loadavg": _loadavg(),
+                      "resident_mib_before": resident_before, "resident_mib_after": resident_after}))
     return 0
 
 
