@@ -14,7 +14,6 @@
 //! exact while no body can touch two images of another at once, i.e. while every period exceeds
 //! twice the largest reach of a pair, 2 (r_1 + r_2)(1 + Verlet margin) with r_1, r_2 the two
 //! largest bounding radii, checked whenever the bodies change ([`Periodic::check`]).
-
 //!
 //! The broad phase sees the cell: every centre wrapped into [0, L), plus a copy shifted by ∓L of
 //! each one within the largest pair reach of a boundary (and of a corner), so that the one
