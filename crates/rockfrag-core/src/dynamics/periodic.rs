@@ -75,20 +75,10 @@ impl Periodic {
         origin.clear();
         for (i, (&c, &r)) in centres.iter().zip(radii).enumerate() {
             let w = self.wrap(c);
-            // The shifts of the copies along each axis: none, or −L near the top, +L near 0.
-            let shift = |x: f64, l: f64| -> [f64; 2] {
-                if l <= 0.0 {
-                    [0.0, f64::NAN]
-                } else if x < reach {
-                    [0.0, l]
-                } else if x > l - reach {
-                    [0.0, -l]
-                } else {
-                    [0.0, f64::NAN]
-                }
-            };
-            for sx in shift(w.x, self.lengths[0]).into_iter().filter(|s| !s.is_nan()) {
-                for sy in shift(w.y, self.lengths[1]).into_iter().filter(|s| !s.is_nan()) {
+            // Besides the body itself, a copy by +L of one near 0, by −L of one near L.
+            let copy = |x: f64, l: f64| if l <= 0.0 { None } else if x < reach { Some(l) } else if x > l - reach { Some(-l) } else { None };
+            for sx in std::iter::once(0.0).chain(copy(w.x, self.lengths[0])) {
+                for sy in std::iter::once(0.0).chain(copy(w.y, self.lengths[1])) {
                     out_centres.push(w + Vec3::new(sx, sy, 0.0));
                     out_radii.push(r);
                     origin.push(i);
