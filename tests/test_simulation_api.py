@@ -91,6 +91,36 @@ def test_a_body_at_rest_falls_asleep_and_a_moving_one_does_not(sleep):
     assert sim.asleep.tolist() == [sleep, False]
 
 
+def test_the_sleep_settings_are_set_by_name_and_a_bad_one_is_named():
+    sim = rockfrag.Simulation(gravity=(0.0, 0.0, 0.0), dt=1e-4)
+    assert sim.sleep_settings == {"enabled": True, "speed": 1e-3, "duration": 0.02, "wake_speed": 1e-2,
+                                  "unbalanced_wake": 0.5, "wake_by": "force"}
+    sim.configure_sleep(duration=0.005, wake_by="impulse")
+    assert sim.sleep_settings["duration"] == 0.005 and sim.sleep_settings["wake_by"] == "impulse"
+    sim.add_body(CUBE, frictionless_ore(), position=(0.0, 0.0, 0.0))
+    sim.run(0.01)  # asleep after 5 ms below 1 mm/s, not 20
+    assert sim.asleep.tolist() == [True]
+    with pytest.raises(ValueError, match="wake_by"):
+        sim.configure_sleep(wake_by="touch")
+    with pytest.raises(ValueError, match="speed = -1"):
+        sim.configure_sleep(speed=-1.0)
+
+
+def test_touching_says_whether_a_body_touches_without_the_contact_list():
+    sim = rockfrag.Simulation(gravity=(0.0, 0.0, 0.0), dt=1e-4)
+    sim.sleep = False
+    a = sim.add_body(CUBE, frictionless_ore(), position=(0.0, 0.0, 0.0))
+    b = sim.add_body(CUBE, frictionless_ore(), position=(0.25, 0.0, 0.0), velocity=(-1.0, 0.0, 0.0))
+    c = sim.add_body(CUBE, frictionless_ore(), position=(5.0, 0.0, 0.0))
+    sim.step(1)
+    assert not sim.touching([a, b, c])
+    sim.run(0.04)   # b closes the 5 cm gap in 50 ms at 1 m/s: not yet
+    assert not sim.touching([a])
+    while not len(sim.contacts()["pairs"]):
+        sim.step(1)
+    assert sim.touching([a]) and sim.touching([b, c]) and not sim.touching([c])
+
+
 def test_bad_inputs_raise_value_errors_that_name_them():
     sim = rockfrag.Simulation()
     ore = rockfrag.Material.ore()

@@ -240,6 +240,8 @@ def run(scenario: Scenario, out: str | os.PathLike | None = None, seed: int | No
     sim = Simulation(gravity=(0.0, 0.0, -scenario["drop.gravity"]), dt=scenario["solver.dt"],
                      time_step_safety=None if scenario["solver.dt"] is not None else scenario["solver.time_step_safety"],
                      contact_energy=scenario["solver.contact_energy"])
+    sim.configure_sleep(speed=scenario["solver.sleep_speed"], duration=scenario["solver.sleep_duration"],
+                        wake_speed=scenario["solver.wake_speed"], wake_by=scenario["solver.sleep_wake"])
     rock = rock_material(scenario)
     _add_ground(sim, scenario, bed, rock)
     base = bed.height if bed is not None else None
@@ -413,7 +415,7 @@ class _Observer:
                     self.sim.step(1)
                     if self.strength is None and self.sim.time <= 1.5 * self.sim.dt:  # after the first step
                         self.strength = self._block_strength()
-                    self._note_touches(self.sim.contacts())
+                    self._note_touches()
                     if self.sim.time < next_sample - 0.5 * self.sim.dt:
                         continue
                 else:
@@ -433,11 +435,12 @@ class _Observer:
             if bar is not None:
                 bar.close()
 
-    def _note_touches(self, contacts: dict) -> None:
-        """The first-contact time of each block that touches something now for the first time."""
+    def _note_touches(self) -> None:
+        """The first-contact time of each block that touches something now for the first time
+        (``Simulation.touching``: a step's check, not the contact list of the whole bed)."""
         self.block_family()
         for k, t in self.t_imps.items():
-            if t is None and self._touching(contacts, self.lineage.families[k]).any():
+            if t is None and self.sim.touching(self.lineage.families[k]):
                 self.t_imps[k] = self.sim.time
         touched = [t for t in self.t_imps.values() if t is not None]
         self.t_imp = min(touched) if touched else None

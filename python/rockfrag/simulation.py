@@ -169,6 +169,24 @@ class Simulation:
         self._sim.sleep = bool(enabled)
 
     @property
+    def sleep_settings(self) -> dict:
+        """The sleep settings: ``enabled``, ``speed`` (m/s) and ``duration`` (s) below which a
+        body sleeps, ``wake_speed`` (m/s) of a neighbour that wakes it by touch,
+        ``unbalanced_wake`` (fraction of its weight) and ``wake_by`` ("force" or "impulse"):
+        how its forces are judged off balance (``rockfrag_core::dynamics::sleep``)."""
+        return self._sim.sleep_settings()
+
+    def configure_sleep(self, *, speed: float | None = None, duration: float | None = None,
+                        wake_speed: float | None = None, wake_by: str | None = None) -> None:
+        """Change the sleep settings given (see ``sleep_settings``); ValueError names a bad one."""
+        self._sim.configure_sleep(speed, duration, wake_speed, wake_by)
+
+    def touching(self, ids) -> bool:
+        """Whether any of the bodies ``ids`` touches a body or a wall now (cheaper than
+        ``contacts()`` on a large bed)."""
+        return bool(self._sim.touching([int(i) for i in ids]))
+
+    @property
     def numerical_damping(self) -> float:
         """Temporary mass-proportional damping rate c (1/s), for deposition only: v and L decay
         as exp(-c t); the energy removed is booked as ``dissipated_numerical``. 0 by default."""

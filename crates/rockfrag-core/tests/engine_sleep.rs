@@ -8,11 +8,11 @@
 mod engine_common;
 use engine_common::*;
 use rockfrag_core::dynamics::sleep::UNBALANCED_WAKE;
-use rockfrag_core::dynamics::{BodyDesc, SleepSettings, World};
+use rockfrag_core::dynamics::{BodyDesc, SleepSettings, WakeBy, World};
 use rockfrag_core::math::Vec3;
 
 const ROCKS: usize = 20;
-const RESTING: SleepSettings = SleepSettings { enabled: true, speed: 2e-2, duration: 0.02, wake_speed: 0.2, unbalanced_wake: UNBALANCED_WAKE };
+const RESTING: SleepSettings = SleepSettings { enabled: true, speed: 2e-2, duration: 0.02, wake_speed: 0.2, unbalanced_wake: UNBALANCED_WAKE, wake_by: WakeBy::Force };
 
 /// The box and its ROCKS rocks of 0.1 m in a 3 x 3 lattice of layers, not yet stepped; the
 /// rocks' material has restitution `restitution` (μ = 0.59).
@@ -54,12 +54,11 @@ fn an_impact_wakes_the_pile() {
     assert!(before >= ROCKS - 2 && after < before - 5 && frozen > ROCKS, "{frozen} frozen contacts");
 }
 
-#[test]
-fn a_sleeper_whose_support_goes_away_wakes_and_falls() {
-    // Cube A rests on cube B on the floor, both asleep; B is removed: A's only contact is gone,
-    // its forces no longer balance its weight, so it must wake and fall freely (½ g t²) instead
-    // of hanging in the air until something fast touches it.
+/// Cube A rests on cube B on the floor, both asleep (judged by `wake_by`); B is removed after
+/// 10 steps: (A's fall over the next 0.1 s, free fall ½ g t² over those 0.1 s).
+fn fall_of_a_sleeper_losing_its_support(wake_by: WakeBy) -> (f64, f64) {
     let mut w = World::new(Vec3::new(0.0, 0.0, -9.81));
+    w.set_sleep(SleepSettings { wake_by, ..SleepSettings::default() });
     let m = w.add_material(material(0.38, 0.59, 1e-3)).unwrap();
     w.add_box(2.0, 2.0, 2.0, m);
     let b = w.add_body(body(cuboid(0.2, 0.2, 0.2), m, Vec3::new(0.0, 0.0, 0.1), Vec3::ZERO)).unwrap();
@@ -74,14 +73,58 @@ fn a_sleeper_whose_support_goes_away_wakes_and_falls() {
     assert!(w.asleep_flags()[ia], "a resting sleeper stays asleep while its support is there");
     let z0 = w.positions()[ia].z;
     w.remove_body(b).unwrap();
-    let t = 0.1;
-    let steps = (t / w.dt()).round() as usize;
+    let steps = (0.1 / w.dt()).round() as usize;
     w.step(steps).unwrap();
     let ia = w.body_index(a).unwrap();
-    let fallen = z0 - w.positions()[ia].z;
-    let expected = 0.5 * 9.81 * (steps as f64 * w.dt()).powi(2);
-    println!("fallen {fallen:.6} m in {:.4} s, free fall {expected:.6} m", steps as f64 * w.dt());
-    assert!(!w.asleep_flags()[ia] && (fallen - expected).abs() < 0.02 * expected, "fallen {fallen}, expected {expected}");
+    assert!(!w.asleep_flags()[ia], "{wake_by:?}: the sleeper woke");
+    (z0 - w.positions()[ia].z, 0.5 * 9.81 * (steps as f64 * w.dt()).powi(2))
+}
+
+#[test]
+fn a_sleeper_whose_support_goes_away_wakes_and_falls() {
+    // A's only contact is gone, its forces no longer balance its weight, so it must wake and
+    // fall freely (½ g t²) instead of hanging in the air until something fast touches it.
+    let (fallen, expected) = fall_of_a_sleeper_losing_its_support(WakeBy::Force);
+    println!("force: fallen {fallen:.6} m, free fall {expected:.6} m");
+    assert!((fallen - expected).abs() < 0.02 * expected, "fallen {fallen}, expected {expected}");
+    // Judged by the impulse, it hangs until g t reaches the wake speed (t_w = v_w / g, 1.02 ms),
+    // then falls freely: ½ g (t − t_w)² to within a step or two of that delay.
+    let (fallen, expected) = fall_of_a_sleeper_losing_its_support(WakeBy::Impulse);
+    let t_w = SleepSettings::default().wake_speed / 9.81;
+    let delayed = 0.5 * 9.81 * ((2.0 * expected / 9.81).sqrt() - t_w).powi(2);
+    println!("impulse: fallen {fallen:.6} m, free fall {expected:.6} m, after a delay of {t_w:.5} s {delayed:.6} m");
+    assert!((fallen - delayed).abs() < 2e-3 * delayed && expected - fallen > 0.015 * expected, "fallen {fallen}, delayed {delayed}");
+}
+
+/// Cube A asleep on a frictionless floor, cube B sliding into it at `speed`: whether A is
+/// awake 0.05 s later, and B's speed then.
+fn tap(wake_by: WakeBy, speed: f64) -> (bool, f64) {
+    let mut w = World::new(Vec3::new(0.0, 0.0, -9.81));
+    w.set_sleep(SleepSettings { wake_by, ..SleepSettings::default() });
+    let m = w.add_material(material(0.38, 0.0, 0.1)).unwrap();
+    w.add_box(2.0, 2.0, 2.0, m);
+    let a = w.add_body(body(cuboid(0.2, 0.2, 0.2), m, Vec3::new(0.0, 0.0, 0.1), Vec3::ZERO)).unwrap();
+    w.step((0.05 / w.dt()) as usize).unwrap();
+    w.set_asleep(a, true).unwrap();
+    let b = w.add_body(body(cuboid(0.2, 0.2, 0.2), m, Vec3::new(-0.2002, 0.0, w.positions()[0].z), Vec3::new(speed, 0.0, 0.0))).unwrap();
+    w.step((0.05 / w.dt()) as usize).unwrap();
+    let (ia, ib) = (w.body_index(a).unwrap(), w.body_index(b).unwrap());
+    (!w.asleep_flags()[ia], w.velocities()[ib].x)
+}
+
+#[test]
+fn a_slow_tap_wakes_a_sleeper_by_its_force_not_by_its_impulse() {
+    // B (21.6 kg) at 5 mm/s, below the wake speed (1 cm/s), bounces off A: a peak force of
+    // ~v·sqrt(K m/2) ≈ 500 N, five times the half weight of the force criterion, but an impulse
+    // (1 + ε) m v ≈ 0.15 N s, below m·v_w = 0.22 N s. A faster tap (9 mm/s: 0.27 N s) wakes A
+    // by its impulse too.
+    let slow = 5e-3;
+    let (woken_force, _) = tap(WakeBy::Force, slow);
+    let (woken_impulse, rebound) = tap(WakeBy::Impulse, slow);
+    let (woken_faster, _) = tap(WakeBy::Impulse, 9e-3);
+    println!("slow tap: woken by force {woken_force}, by impulse {woken_impulse} (B rebounds at {rebound:.2e} m/s); 9 mm/s: {woken_faster}");
+    assert!(woken_force && !woken_impulse && woken_faster);
+    assert!(rebound < -0.2 * slow, "B bounced off the sleeper as off a wall: {rebound}");
 }
 
 /// The pile settled elastically (ε = 1, damped by a deposition's contact damping), as a

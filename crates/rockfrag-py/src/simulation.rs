@@ -8,7 +8,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rockfrag_core::contact::ClipNarrowPhase;
-use rockfrag_core::dynamics::{BodyDesc, Contactee, SavedContact, SavedContactee, SleepSettings, TimeStep, World};
+use rockfrag_core::dynamics::{BodyDesc, Contactee, SavedContact, SavedContactee, SleepSettings, TimeStep, WakeBy, World};
 use rockfrag_core::geometry::ConvexPolyhedron;
 use rockfrag_core::material::Material;
 use rockfrag_core::math::{Rot3, Vec3};
@@ -167,13 +167,13 @@ impl PySimulation {
         py.detach(|| sim.step(n as usize)).map_err(value_error)
     }
 
-    /// Whether slow bodies are put to sleep (the engine's default: on).
     /// Number of walls added so far (the next wall's index).
     #[getter]
     fn wall_count(&self) -> usize {
         self.sim.world.walls().len()
     }
 
+    /// Whether slow bodies are put to sleep (the engine's default: on).
     #[getter]
     fn get_sleep(&self) -> bool {
         self.sim.world.sleep_settings().enabled
@@ -183,6 +183,49 @@ impl PySimulation {
     fn set_sleep(&mut self, enabled: bool) {
         let settings = self.sim.world.sleep_settings();
         self.sim.world.set_sleep(SleepSettings { enabled, ..settings });
+    }
+
+    /// The sleep settings (`SleepSettings`): enabled, speed (m/s), duration (s), wake_speed
+    /// (m/s), unbalanced_wake (fraction of the weight), wake_by ("force" or "impulse").
+    fn sleep_settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.sim.world.sleep_settings();
+        let d = PyDict::new(py);
+        d.set_item("enabled", s.enabled)?;
+        d.set_item("speed", s.speed)?;
+        d.set_item("duration", s.duration)?;
+        d.set_item("wake_speed", s.wake_speed)?;
+        d.set_item("unbalanced_wake", s.unbalanced_wake)?;
+        d.set_item("wake_by", match s.wake_by { WakeBy::Force => "force", WakeBy::Impulse => "impulse" })?;
+        Ok(d)
+    }
+
+    /// Change the sleep settings given (the others are kept); ValueError names a bad one.
+    #[pyo3(signature = (speed=None, duration=None, wake_speed=None, wake_by=None))]
+    fn configure_sleep(&mut self, speed: Option<f64>, duration: Option<f64>, wake_speed: Option<f64>, wake_by: Option<&str>) -> PyResult<()> {
+        let mut s = self.sim.world.sleep_settings();
+        for (name, value, target) in [("speed", speed, &mut s.speed), ("duration", duration, &mut s.duration), ("wake_speed", wake_speed, &mut s.wake_speed)] {
+            if let Some(v) = value {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(PyValueError::new_err(format!("sleep {name} = {v}: allowed a positive number")));
+                }
+                *target = v;
+            }
+        }
+        if let Some(w) = wake_by {
+            s.wake_by = match w {
+                "force" => WakeBy::Force,
+                "impulse" => WakeBy::Impulse,
+                other => return Err(PyValueError::new_err(format!("sleep wake_by = {other:?}: allowed \"force\" or \"impulse\""))),
+            };
+        }
+        self.sim.world.set_sleep(s);
+        Ok(())
+    }
+
+    /// Whether any of the bodies `ids` touches a body or a wall now (without building the
+    /// contact list).
+    fn touching(&self, ids: Vec<u64>) -> bool {
+        self.sim.world.touching(&ids)
     }
 
     /// Temporary mass-proportional damping rate c (1/s, >= 0), for deposition only.

@@ -277,6 +277,20 @@ KEYS: tuple[Key, ...] = (
         "its E_min (0: off)", NON_NEGATIVE),
     Key("solver", "tracked_fraction", float, 0.2, "-", "fragments at least this fraction of "
         "block.size count for the end conditions", UNIT_OPEN_CLOSED),
+    Key("solver", "sleep_speed", float, 1e-3, "m/s", "a body slower than this (translation, and angular "
+        "speed times its bounding radius) for solver.sleep_duration is put to sleep: not integrated, "
+        "its contacts with other sleepers frozen (rockfrag_core::dynamics::sleep)", POSITIVE,
+        recorded_when_given=True),
+    Key("solver", "sleep_duration", float, 0.02, "s", "how long a body must stay below solver.sleep_speed "
+        "before it sleeps", POSITIVE, recorded_when_given=True),
+    Key("solver", "wake_speed", float, 1e-2, "m/s", "an awake body faster than this wakes the sleepers it "
+        "touches", POSITIVE, recorded_when_given=True),
+    Key("solver", "sleep_wake", str, "force", "-", "how a sleeper is judged pushed off balance: \"force\", "
+        "its contact force or torque now differs from its balance by half its weight (or weight times "
+        "radius); \"impulse\", the impulse of that difference since it fell asleep would move it "
+        "faster than solver.wake_speed (an impact's elastic wave through a stiff bed then wakes only "
+        "the rocks it moves: docs/scenarios.md, \"Sleeping beds\")",
+        choices=("force", "impulse"), recorded_when_given=True),
     Key("solver", "threads", int, 0, "-", "engine threads of a run (0: all cores; every sweep worker "
         "uses 1; RAYON_NUM_THREADS, when set, wins)",
         Range(0, 1024), sweepable=False),

@@ -18,6 +18,7 @@
 //! those of every pair in order, as before: the same bits.
 use super::body::{moving, Bodies};
 use super::periodic::Periodic;
+use super::sleep::WakeBy;
 use super::world::World;
 use crate::contact::history::{Contactee, PairGate, PairState};
 use crate::math::Vec3;
@@ -136,8 +137,9 @@ fn touching<'p>(pairs: &'p [PairState], gates: &'p [PairGate], summed: &'p [bool
 }
 
 impl World {
-    /// Sum pair forces onto bodies (see the module doc); dissipation, loading energies, waking.
-    pub(super) fn accumulate(&mut self) {
+    /// Sum pair forces onto bodies (see the module doc); dissipation, loading energies, waking
+    /// (`dt`: the step's length, 0 for a re-evaluation).
+    pub(super) fn accumulate(&mut self, dt: f64) {
         let n = self.bodies.len();
         let half = &mut self.half_sums;
         half.forces.resize(n, Vec3::ZERO);
@@ -197,19 +199,30 @@ impl World {
             }
         }
         // A sleeper whose support went away (a contact opened under it) or that is pushed
-        // off balance wakes: see `SleepSettings::unbalanced_wake`. One loaded asleep is judged
-        // against the forces it was loaded with (`Bodies::held_at`).
-        let (g, unbalanced_wake) = (self.gravity.length(), self.sleep.unbalanced_wake);
+        // off balance wakes: see `SleepSettings::wake_by`. One loaded asleep is judged against
+        // the forces it was loaded with (`Bodies::held_at`).
+        let (g, s) = (self.gravity.length(), self.sleep);
         for i in 0..b.len() {
-            // A sleeper not summed has the sums it had when it was last judged (it slept then).
-            if b.asleep[i] && self.half_sums.summed[i] {
-                let weight = b.masses[i] * g;
-                let (force, torque) = b.held_at[i].unwrap_or((-(b.masses[i] * self.gravity), Vec3::ZERO));
-                let unbalanced = (b.forces[i] - force).length() > unbalanced_wake * weight
-                    || (b.torques[i] - torque).length() > unbalanced_wake * weight * b.radii[i];
-                if unbalanced {
-                    b.wake(i);
+            if !b.asleep[i] {
+                continue;
+            }
+            let (force, torque) = b.held_at[i].unwrap_or((-(b.masses[i] * self.gravity), Vec3::ZERO));
+            let unbalanced = match s.wake_by {
+                // A sleeper not summed has the sums it had when it was last judged (it slept then).
+                WakeBy::Force => {
+                    let weight = b.masses[i] * g;
+                    self.half_sums.summed[i] && ((b.forces[i] - force).length() > s.unbalanced_wake * weight || (b.torques[i] - torque).length() > s.unbalanced_wake * weight * b.radii[i])
                 }
+                // Every sleeper: a small steady imbalance adds up.
+                WakeBy::Impulse => {
+                    let (linear, angular) = &mut b.unbalanced_impulse[i];
+                    *linear += (b.forces[i] - force) * dt;
+                    *angular += (b.torques[i] - torque) * dt;
+                    linear.length() > b.masses[i] * s.wake_speed || angular.length() * b.radii[i] > b.inertias[i].min_element() * s.wake_speed
+                }
+            };
+            if unbalanced {
+                b.wake(i);
             }
         }
         self.half_sums.was_asleep.clear();

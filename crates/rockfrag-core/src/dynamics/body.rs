@@ -69,6 +69,10 @@ pub struct Bodies {
     /// torque it was left with, against which its forces are judged out of balance; None: the
     /// balance of a body that fell asleep, F = −m g and τ = 0 (see `sleep`).
     pub held_at: Vec<Option<(Vec3, Vec3)>>,
+    /// For a sleeper judged by [`WakeBy::Impulse`](super::sleep::WakeBy): the impulse and
+    /// angular impulse of its unbalanced force and torque since it fell asleep,
+    /// (∫ (F − F_0) dt, ∫ (τ − τ_0) dt) (N s, N m s).
+    pub unbalanced_impulse: Vec<(Vec3, Vec3)>,
     /// Body-frame shapes (centroid at the origin, principal axes).
     pub shapes: Vec<Arc<ConvexPolyhedron>>,
     pub contact_shapes: Vec<Arc<ContactShape>>,
@@ -134,6 +138,7 @@ impl Bodies {
         self.asleep.push(false);
         self.quiet_time.push(0.0);
         self.held_at.push(None);
+        self.unbalanced_impulse.push((Vec3::ZERO, Vec3::ZERO));
         self.shapes.push(b.shape);
         self.contact_shapes.push(b.contact_shape);
         self.loading_energies.push(0.0);
@@ -163,6 +168,7 @@ impl Bodies {
         self.asleep.remove(i);
         self.quiet_time.remove(i);
         self.held_at.remove(i);
+        self.unbalanced_impulse.remove(i);
         self.shapes.remove(i);
         self.contact_shapes.remove(i);
         self.loading_energies.remove(i);
@@ -181,6 +187,14 @@ impl Bodies {
         self.asleep[i] = false;
         self.quiet_time[i] = 0.0;
         self.held_at[i] = None;
+    }
+
+    /// Put body i to sleep (its velocities already zeroed), judged from now on against the
+    /// forces `held` (None: its weight; see `Bodies::held_at`), with no unbalanced impulse yet.
+    pub fn fall_asleep(&mut self, i: usize, held: Option<(Vec3, Vec3)>) {
+        self.asleep[i] = true;
+        self.held_at[i] = held;
+        self.unbalanced_impulse[i] = (Vec3::ZERO, Vec3::ZERO);
     }
 }
 

@@ -22,7 +22,7 @@ pub use contact_history::{SavedContact, SavedContactee};
 pub use energy::EnergyBalance;
 pub use periodic::Periodic;
 pub use error::EngineError;
-pub use sleep::SleepSettings;
+pub use sleep::{SleepSettings, WakeBy};
 pub use time_step::TimeStep;
 pub use timings::StepTimings;
 pub use wall::Wall;

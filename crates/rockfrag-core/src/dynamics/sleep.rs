@@ -10,10 +10,32 @@
 //! under it opened, or a neighbour leans on it), so that no sleeper is left hanging in the air
 //! when its support moves away slowly. This is how the part of a bed that an impact never
 //! reaches costs nothing.
+//!
+//! How "out of balance" is judged is [`WakeBy`]: by the force now ([`WakeBy::Force`], the
+//! default), or by the impulse of the unbalanced force since the body fell asleep
+//! ([`WakeBy::Impulse`]): a sleeper wakes when that impulse would have given it a speed above
+//! `wake_speed`, |∫ (F − F_0) dt| > m·v_w or |∫ (τ − τ_0) dt|·r / I_min > v_w (I_min its
+//! smallest principal moment, so that the angular speed |ω| ≤ |L|/I_min is bounded from above).
+//! A stiff bed carries an impact's elastic wave far beyond the rocks the block moves: its
+//! forces exceed a rock's weight many times over for a few contact periods, at particle speeds
+//! of mm/s or less (measured on the 50 d bed of 28 650 rocks: a D = 2 m block at 22 m/s woke it
+//! whole by the force criterion within 4 ms). Judged by the impulse, a sleeper wakes when the
+//! passing wave would have moved it as fast as a neighbour that wakes it by touch, and a
+//! sleeper whose support went away still wakes, after v_w/g (1 ms for 1 cm/s).
 
 /// Default fraction of its weight (and of its weight times its bounding radius, for torques) by
 /// which the forces on a sleeping body may be out of balance before it wakes.
 pub const UNBALANCED_WAKE: f64 = 0.5;
+
+/// How the forces on a sleeper are judged out of balance (see the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum WakeBy {
+    /// |F − F_0| > f·m g or |τ − τ_0| > f·m g r now, f = `SleepSettings::unbalanced_wake`.
+    #[default]
+    Force,
+    /// The unbalanced impulse since it fell asleep would move it faster than `wake_speed`.
+    Impulse,
+}
 
 /// Sleep settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,11 +52,13 @@ pub struct SleepSettings {
     /// which the forces on a sleeper may be out of balance before it wakes (default
     /// [`UNBALANCED_WAKE`]; the bed deposition uses less, so that no sleeper is left leaning).
     pub unbalanced_wake: f64,
+    /// How a sleeper's forces are judged out of balance.
+    pub wake_by: WakeBy,
 }
 
 impl Default for SleepSettings {
     fn default() -> Self {
-        SleepSettings { enabled: true, speed: 1e-3, duration: 0.02, wake_speed: 1e-2, unbalanced_wake: UNBALANCED_WAKE }
+        SleepSettings { enabled: true, speed: 1e-3, duration: 0.02, wake_speed: 1e-2, unbalanced_wake: UNBALANCED_WAKE, wake_by: WakeBy::Force }
     }
 }
 
@@ -56,8 +80,7 @@ impl super::World {
         for i in indices {
             self.stop(i);
             let b = &mut self.bodies;
-            b.asleep[i] = true;
-            b.held_at[i] = Some((b.forces[i], b.torques[i]));
+            b.fall_asleep(i, Some((b.forces[i], b.torques[i])));
         }
         Ok(())
     }

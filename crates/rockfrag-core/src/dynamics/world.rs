@@ -573,8 +573,7 @@ impl World {
         let i = self.index(id)?;
         if asleep {
             self.stop(i);
-            self.bodies.asleep[i] = true;
-            self.bodies.held_at[i] = None;
+            self.bodies.fall_asleep(i, None);
         } else {
             self.wake(i);
         }
@@ -709,6 +708,19 @@ impl World {
     /// Every candidate pair's state: the body pairs, then the wall pairs.
     fn all_pairs(&self) -> impl Iterator<Item = &PairState> {
         self.pairs.states.iter().chain(&self.wall_pairs.states)
+    }
+
+    /// Whether any of the bodies `ids` touches a body or a wall now: read from the body pairs'
+    /// gates when they are current (a few bytes a pair, not the pair states: on a bed of 67 000
+    /// contacts 4 ms a call otherwise).
+    pub fn touching(&self, ids: &[BodyId]) -> bool {
+        let of = |i: usize| ids.contains(&self.bodies.ids[i]);
+        let bodies = if self.gates.len() == self.pairs.len() {
+            self.gates.iter().any(|g| g.touching && (of(g.ia as usize) || of(g.ib as usize)))
+        } else {
+            self.pairs.states.iter().any(|p| p.geometry.is_some() && (of(p.ia) || of(p.ib)))
+        };
+        bodies || self.wall_pairs.states.iter().any(|p| p.geometry.is_some() && of(p.ia))
     }
 
     /// Every touching contact.

@@ -264,7 +264,7 @@ impl World {
                 apply_laws(&cx, p, None);
             }
         });
-        self.accumulate();
+        self.accumulate(dt);
         self.forces_valid = true;
         let t2 = Instant::now();
         self.check_state()?;

@@ -198,8 +198,7 @@ impl World {
                 b.quiet_time[i] += h;
                 if b.quiet_time[i] >= s.duration {
                     self.stop(i);
-                    self.bodies.asleep[i] = true;
-                    self.bodies.held_at[i] = None;
+                    self.bodies.fall_asleep(i, None);
                 }
             } else {
                 b.quiet_time[i] = 0.0;
