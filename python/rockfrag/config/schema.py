@@ -186,8 +186,8 @@ KEYS: tuple[Key, ...] = (
         "exactly, with its contact history (docs/scenarios.md, \"Periodic beds\")",
         recorded_when_given=True),
     Key("bed", "start_asleep", bool, False, "-", "the bed rocks start asleep with the forces of their "
-        "contacts: not integrated until an awake body faster than 1 cm/s touches one or its forces change "
-        "by half its weight (false: they start awake)",
+        "contacts: not integrated until an awake body faster than solver.wake_speed touches one or it is "
+        "pushed off balance (solver.sleep_wake) (false: they start awake)",
         recorded_when_given=True),
     Key("bed", "contact_history", bool, None, "-", "relax the deposited bed once more with its contacts' "
         "tangential springs kept (rockfrag.bed.rest_bed, cached beside the bed) and load it with them, so "
