@@ -17,6 +17,7 @@
 //! (measured on the 41 275-rock bed, see bench/RESULTS.md). The sums of the bodies summed are
 //! those of every pair in order, as before: the same bits.
 use super::body::{moving, Bodies};
+use super::parallel::prefetch;
 use super::periodic::Periodic;
 use super::sleep::WakeBy;
 use super::world::World;
@@ -130,10 +131,22 @@ fn sum_pairs<'p>(pairs: impl Iterator<Item = &'p PairState>, flags: &Flags, summ
     booked
 }
 
+/// How many pairs ahead [`touching`] prefetches a touching pair's state.
+const AHEAD: usize = 16;
+
 /// The touching body pairs of `pairs[range]` with a body summed (by their gates: the pair states
-/// of the others are not read).
+/// of the others are not read). The state of a touching pair `AHEAD` pairs on is prefetched
+/// (`parallel::prefetch`): the touching pairs are scattered over the list, and their reads
+/// were cache misses.
 fn touching<'p>(pairs: &'p [PairState], gates: &'p [PairGate], summed: &'p [bool], range: std::ops::Range<usize>) -> impl Iterator<Item = &'p PairState> {
-    pairs[range.clone()].iter().zip(&gates[range]).filter(|(_, gate)| gate.touching && (summed[gate.ia as usize] || summed[gate.ib as usize])).map(|(p, _)| p)
+    let end = range.end;
+    range.filter(move |&k| {
+        if k + AHEAD < end && gates[k + AHEAD].touching {
+            prefetch(&pairs[k + AHEAD]);
+        }
+        let gate = &gates[k];
+        gate.touching && (summed[gate.ia as usize] || summed[gate.ib as usize])
+    }).map(move |k| &pairs[k])
 }
 
 impl World {

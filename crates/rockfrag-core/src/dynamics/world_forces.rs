@@ -6,7 +6,7 @@
 //! read only its gate.
 use super::body::Bodies;
 use super::error::EngineError;
-use super::parallel::{each_light_mut, each_mut, each_mut2, each_mut3};
+use super::parallel::{each_light_mut, each_mut, each_mut2, each_selected_mut3, prefetch};
 use super::periodic::Periodic;
 use super::world::{EnergyPartition, World};
 use crate::contact::history::{Contactee, PairGate, PairState};
@@ -61,14 +61,24 @@ fn reach_of_motion(b: &Bodies, i: usize, dt: f64) -> f64 {
     (b.velocities[i].length() + b.angular_velocities[i].length() * b.radii[i]) * dt
 }
 
-/// Narrow phase of a body pair; `reach[i]` is [`reach_of_motion`] of body i. A pair whose
-/// gate clearance stays positive after the bodies' reach is apart and is not read.
-fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, gate: &mut PairGate, cache: &mut PairCache, reach: &[f64], periodic: Option<Periodic>) {
+/// Whether a body pair goes to the narrow phase this step; `reach[i]` is [`reach_of_motion`]
+/// of body i. A pair whose gate clearance stays positive after the bodies' reach is apart and
+/// is not read: its gate keeps the lowered clearance.
+fn gate_open(b: &Bodies, gate: &mut PairGate, reach: &[f64]) -> bool {
+    gate.evaluated = false;
+    if !(b.moves(gate.ia as usize) || b.moves(gate.ib as usize)) {
+        return false;
+    }
     let clearance = gate.clearance - reach[gate.ia as usize] - reach[gate.ib as usize];
     if clearance > 0.0 {
         gate.clearance = clearance;
-        return;
+        return false;
     }
+    true
+}
+
+/// Narrow phase of a body pair that [`gate_open`] let through.
+fn narrow_body_pair(b: &Bodies, narrow: &dyn NarrowPhase, p: &mut PairState, gate: &mut PairGate, cache: &mut PairCache, periodic: Option<Periodic>) {
     gate.evaluated = true;
     let radii = b.radii[p.ia] + b.radii[p.ib];
     let shift = image_shift(b, periodic, p.ia, p.ib);
@@ -237,12 +247,10 @@ impl World {
             self.gates.clear();
             self.gates.extend(self.pairs.states.iter().zip(&self.pairs.caches).map(|(p, cache)| PairGate::of(p, cache)));
         }
-        each_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, p, gate, cache| {
-            gate.evaluated = false;
-            if b.moves(gate.ia as usize) || b.moves(gate.ib as usize) {
-                narrow_body_pair(b, narrow, p, gate, cache, reach, periodic);
-            }
-        });
+        each_selected_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, _, gate, _| gate_open(b, gate, reach), |p, cache| {
+            prefetch(p);
+            prefetch(cache);
+        }, |_, p, gate, cache| narrow_body_pair(b, narrow, p, gate, cache, periodic));
         let walls = &self.walls;
         each_mut2(&mut self.wall_pairs.states, &mut self.wall_pairs.caches, |_, p, near| {
             if active(b, p) {
@@ -252,12 +260,10 @@ impl World {
         });
         let t1 = Instant::now();
         let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, charge_newborns: self.charge_newborns, dt, contact_damping: self.contact_damping, periodic };
-        each_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, p, gate, cache| {
-            if gate.evaluated {
-                // The cache is read only for a manifold (the laws of the other pairs read
-                // their states alone).
-                apply_laws(&cx, p, if gate.manifold { cache.manifold.as_deref_mut() } else { None });
-            }
+        // The cache is read only for a manifold (the laws of the other pairs read their
+        // states alone).
+        each_selected_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, _, gate, _| gate.evaluated, |p, _| prefetch(p), |_, p, gate, cache| {
+            apply_laws(&cx, p, if gate.manifold { cache.manifold.as_deref_mut() } else { None });
         });
         each_mut(&mut self.wall_pairs.states, |_, p| {
             if active(cx.bodies, p) {
