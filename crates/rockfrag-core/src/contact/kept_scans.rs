@@ -53,8 +53,7 @@ impl ContactShape {
         if 2.0 * (d - kept.direction).length() + 1e-12 < kept.margin {
             return (kept.face as usize, kept.normal.dot(d));
         }
-        let (f, best) = self.most_aligned_face(d);
-        let second = self.face_normals.iter().enumerate().filter(|&(g, _)| g != f).map(|(_, n)| n.dot(d)).fold(f64::NEG_INFINITY, f64::max);
+        let (f, best, second) = self.most_aligned_face_and_runner_up(d);
         *kept = AlignedFace { face: f as u32, normal: self.face_normals[f], direction: d, margin: best - second };
         (f, best)
     }

@@ -15,6 +15,8 @@ const LANES: usize = 4;
 #[derive(Clone, Debug)]
 pub struct Scan {
     blocks: Vec<[[f64; LANES]; 3]>,
+    /// The number of vectors (the rest of the last block is padding).
+    len: usize,
 }
 
 impl Scan {
@@ -22,7 +24,7 @@ impl Scan {
         let blocks = (0..vectors.len().div_ceil(LANES))
             .map(|k| std::array::from_fn(|c| std::array::from_fn(|l| vectors.get(k * LANES + l).unwrap_or(&vectors[0])[c])))
             .collect();
-        Scan { blocks }
+        Scan { blocks, len: vectors.len() }
     }
 
     /// The index maximising v · d (the lowest index among equal maxima) and v · d.
@@ -38,5 +40,32 @@ impl Scan {
             }
         }
         (1..LANES).fold((index[0], best[0]), |(i, b), l| if best[l] > b || best[l] == b && index[l] < i { (index[l], best[l]) } else { (i, b) })
+    }
+
+    /// [`Scan::argmax`] (the same index and value, bit for bit) and the largest v · d of the
+    /// other vectors (the runner-up, −∞ if there is none; of −0 and +0 the first in the
+    /// lanes' order), in one pass: what a margin between the best and the second best needs,
+    /// without a second pass over the vectors. The padding is left out (a repeat of vector 0
+    /// would be its own runner-up); it never decides `argmax`'s answer either, so leaving it
+    /// out gives the same index and value.
+    pub fn argmax_and_runner_up(&self, d: Vec3) -> (usize, f64, f64) {
+        let mut best = [f64::NEG_INFINITY; LANES];
+        let mut second = [f64::NEG_INFINITY; LANES];
+        let mut index = [0usize; LANES];
+        for (k, [x, y, z]) in self.blocks.iter().enumerate() {
+            for l in 0..LANES {
+                let i = k * LANES + l;
+                let real = i < self.len;
+                let dot = x[l] * d.x + y[l] * d.y + z[l] * d.z;
+                let better = real && dot > best[l];
+                second[l] = if better { best[l] } else if real && dot > second[l] { dot } else { second[l] };
+                best[l] = if better { dot } else { best[l] };
+                index[l] = if better { i } else { index[l] };
+            }
+        }
+        let (i, b, lane) = (1..LANES).fold((index[0], best[0], 0), |(i, b, m), l| if best[l] > b || best[l] == b && index[l] < i { (index[l], best[l], l) } else { (i, b, m) });
+        // The runner-up: the winner's lane's second best, or another lane's best.
+        let runner_up = (0..LANES).map(|l| if l == lane { second[l] } else { best[l] }).fold(f64::NEG_INFINITY, f64::max);
+        (i, b, runner_up)
     }
 }

@@ -143,6 +143,12 @@ impl ContactShape {
     pub fn most_aligned_face(&self, d: Vec3) -> (usize, f64) {
         self.face_scan.argmax(d)
     }
+
+    /// [`Self::most_aligned_face`] (the same face and alignment) and the largest alignment of
+    /// the other faces (−∞ for a shape of one face), in one scan.
+    pub fn most_aligned_face_and_runner_up(&self, d: Vec3) -> (usize, f64, f64) {
+        self.face_scan.argmax_and_runner_up(d)
+    }
 }
 
 impl SupportMap for ContactShape {
@@ -189,7 +195,13 @@ mod tests {
             assert_eq!(shape.support_vertex(d), (first, max), "direction {d:?}");
             let alignments: Vec<f64> = shape.face_normals.iter().map(|n| n.dot(d)).collect();
             let best = alignments.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            assert_eq!(shape.most_aligned_face(d), (alignments.iter().position(|&x| x == best).unwrap(), best), "direction {d:?}");
+            let f = alignments.iter().position(|&x| x == best).unwrap();
+            assert_eq!(shape.most_aligned_face(d), (f, best), "direction {d:?}");
+            // With the runner-up: the largest alignment of the other faces (−0 and +0 tie:
+            // which of them comes out is the order's, as with `f64::max`).
+            let runner_up = alignments.iter().enumerate().filter(|&(g, _)| g != f).map(|(_, &x)| x).fold(f64::NEG_INFINITY, f64::max);
+            let (g, b, r) = shape.most_aligned_face_and_runner_up(d);
+            assert!((g, b.to_bits()) == (f, best.to_bits()) && r == runner_up, "direction {d:?}: {:?}", (g, b, r));
             // Kept from a nearby direction, the face and alignment are the scan's.
             let mut kept = AlignedFace::default();
             shape.most_aligned_face_kept((d + Vec3::new(next(), next(), next()) * 0.01).normalize(), &mut kept);
@@ -198,6 +210,23 @@ mod tests {
             reuses += usize::from(kept == reused);
         }
         assert!(reuses > 100 && reuses < 1000, "{reuses} of 1000 queries reused the kept face: both ways must be tested");
+    }
+
+    #[test]
+    fn the_runner_up_face_is_the_best_of_the_others_on_rocks() {
+        // Rocks of 60 vertices (their faces leave padding lanes or not), random directions and
+        // each face's own normal (face 0 among them: the padding repeats it).
+        let mut next = uniform(3);
+        for seed in 0..6 {
+            let shape = ContactShape::new(&crate::geometry::random_rock(0.2, seed, &crate::geometry::RockParams::default()).unwrap()).unwrap();
+            let directions: Vec<Vec3> = shape.face_normals.iter().copied().chain((0..300).map(|_| Vec3::new(next(), next(), next()))).collect();
+            for d in directions {
+                let (f, best) = shape.most_aligned_face(d);
+                let runner_up = shape.face_normals.iter().enumerate().filter(|&(g, _)| g != f).map(|(_, n)| n.dot(d)).fold(f64::NEG_INFINITY, f64::max);
+                let (g, b, r) = shape.most_aligned_face_and_runner_up(d);
+                assert!((g, b.to_bits()) == (f, best.to_bits()) && r == runner_up, "seed {seed}, direction {d:?}: {:?}", (g, b, r));
+            }
+        }
     }
 
     #[test]
