@@ -33,6 +33,8 @@ ROOT = Path(__file__).resolve().parent.parent
 # fraction 0.569; its three holds missed by a hair (a top rock moved 5.35e-3 d in 0.1 s, the limit
 # is 5e-3 d), so it comes with a warning. Figures of bench/RESULTS.md before 2026-12-17 evening
 # are on an older bed deposited with loose settings (KE/PE <= 1e-3, vmax <= 1 m/s, no hold).
+# That bed is kept in git: `--cache-dir results/beds` reads it instead of depositing it (26 CPU
+# min on one thread, results/beds/README.md).
 
 
 
