@@ -17,9 +17,11 @@
 //! `wake_speed`, |∫ (F − F_0) dt| > m·v_w or |∫ (τ − τ_0) dt|·r / I_min > v_w (I_min its
 //! smallest principal moment, so that the angular speed |ω| ≤ |L|/I_min is bounded from above).
 //! A stiff bed carries an impact's elastic wave far beyond the rocks the block moves: its
-//! forces exceed a rock's weight many times over for a few contact periods, at particle speeds
-//! of mm/s or less (measured on the 50 d bed of 28 650 rocks: a D = 2 m block at 22 m/s woke it
-//! whole by the force criterion within 4 ms). Judged by the impulse, a sleeper wakes when the
+//! forces exceed a rock's weight many times over for a few contact periods, at its front at
+//! particle speeds of mm/s or less (measured on the 50 d bed of 28 650 rocks: a D = 2 m block at
+//! 22 m/s woke 99.7 % of it within 5 ms of its touch by the force criterion; by the impulse, 98 %
+//! within 7 ms and all within 10 ms, by when its far side moved at 1 cm/s; bench/RESULTS.md).
+//! Judged by the impulse, a sleeper wakes when the
 //! passing wave would have moved it as fast as a neighbour that wakes it by touch, and a
 //! sleeper whose support went away still wakes, after v_w/g (1 ms for 1 cm/s).
 
