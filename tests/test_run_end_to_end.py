@@ -112,11 +112,13 @@ def test_probe_mode_records_energy_and_never_breaks(cache):
     assert o["end_reason"] in {"at_rest", "rebounded", "max_time"}
 
 
-@pytest.mark.parametrize("seed", [4, 5])
+@pytest.mark.parametrize("seed", [8, 9])
 def test_decided_window_ends_the_run_once_e_cum_cannot_grow(cache, seed):
     """With solver.decided_window the run stops once E_cum has not grown for that long and the
     block is slower than its E_min allows: earlier than the run without it, and with the E_cum
-    that run ends with (it never grew again)."""
+    that run ends with (it never grew again). Seeds whose block stays on the tiny bed long enough
+    to be decided: most blocks of this 6-rock bed bounce off it first (`rebounded`; of seeds
+    1–14 on the bed deposited since 2026-12-18, 8, 9 and 10 are decided)."""
     scenario = rockfrag.load_scenario(DATA / "run_tiny.toml").replace({"breakage.probe": True, "solver.max_time": 0.3})
     full = rockfrag.run(scenario, seed=seed, progress=False, cache_dir=cache)
     short = rockfrag.run(scenario.replace({"solver.decided_window": 0.02}), seed=seed, progress=False, cache_dir=cache)

@@ -45,10 +45,15 @@ def test_the_tiled_bed_holds_the_cells_rocks_mirrored(beds):
             volume = ConvexPolyhedron.from_points(mine).volume
             assert volume == pytest.approx(ConvexPolyhedron.from_points(theirs).volume, rel=1e-12)
     # Tile (1, 1) is the cell moved by (+0.5, +0.5) m; tile (0, 0) its image through both walls.
-    # The relax moves the rocks by no more than the seams' settling (a few mm here).
+    # The relax moves the rocks by no more than the seams' settling: a rock that rested on a
+    # wall of the cell by friction slides down its mirror image. Two rocks per tile do, by 1.6 and
+    # 2.1 cm (this cell, deposited since 2026-12-18; 2–4 mm with the cell before); the others
+    # stay within 2e-5 m. A rock mapped to the wrong place would be off by 0.2 m or more.
     moved = tiled.positions[3 * 24:] - (cell.positions + [0.5, 0.5, 0.0])
     mirrored = tiled.positions[:24] - cell.positions * [-1, -1, 1] - [-0.5, -0.5, 0.0]
-    assert np.abs(moved).max() < 0.02 * 0.2 and np.abs(mirrored).max() < 0.02 * 0.2
+    for shift in (moved, mirrored):
+        distance = np.linalg.norm(shift, axis=1)
+        assert distance.max() < 0.15 * 0.2 and np.sum(distance > 1e-3 * 0.2) <= 2, np.sort(distance)
 
 
 def _contacts(bed):

@@ -42,9 +42,15 @@
 //!    then relaxed until at rest. The overlaps shrink to those of the final stiffness a little
 //!    at a time; a sudden jump (the soft overlaps carrying 10–100× their force at once) blows a
 //!    soft pile apart, and its rocks take seconds to fall back through the voids.
-//! 5. The ramp and all that follows are elastic (ε = 1, so K_nu = K_nl): the contact forces
-//!    are then those of the loading line, F = K·δ, which is what a new simulation rebuilds from
-//!    the overlaps when the bed is loaded, so a loaded bed starts without jumping.
+//! 5. The settle, the ramp and all that follows are elastic (ε = 1, so K_nu = K_nl): the contact
+//!    forces are then those of the loading line, F = K·δ, which is what a new simulation
+//!    rebuilds from the overlaps when the bed is loaded, so a loaded bed starts without jumping.
+//!    The switch is made at the settle's start, at the soft stiffness: it puts the contacts that
+//!    rest on a Walton–Braun unloading line back on their loading line, F = K_nl δ instead of
+//!    K_nu (δ − δ_0), which pushes a pile at rest apart. Made at the ramp's start (until
+//!    2026-12-18), it set a 331-rock pile at f_s = 1 moving at up to 0.98 m/s, and the relax at
+//!    full stiffness then took 1.5–2.6 s simulated (300 000–480 000 steps, two thirds of a bed's
+//!    cost); made in the settle, the ramp leaves it at 0.04 m/s and the relax takes 0.35 s.
 //! 6. On request, the contact history ([`rest_bed`], `bed.contact_history`): rebuilt from its
 //!    poses, a bed's contacts have no tangential springs, and each rock is out of balance by the
 //!    friction that held it; the bed relaxed once more in a fresh world grows them, and its poses
@@ -104,7 +110,7 @@ pub fn deposit_bed(spec: &BedSpec, settings: &DepositSettings, progress: Progres
     world.set_contact_damping(settings.contact_damping);
     let mut stage = StageRun { world: &mut world, radii: &radii, g: spec.gravity, stiffness: soft, steps: &mut steps };
     stage.pour(spec, settings, &start, &mut stages, progress)?;
-    stages.push(stage.settle(settings, progress)?);
+    stages.push(stage.settle(spec, settings, progress)?);
     stages.push(stage.stiffen(spec, settings, soft, progress)?);
     stages.push(stage.relax(spec, settings, progress)?);
     let mut rocks = read_rocks(&world)?;

@@ -13,12 +13,7 @@ impl StageRun<'_> {
     /// `stiffen_damping`; the materials are left at the target.
     pub(super) fn stiffen(&mut self, spec: &BedSpec, settings: &DepositSettings, soft: f64, progress: Progress) -> Result<StageReport, String> {
         let target = spec.material.stiffness_scale;
-        let elastic = |m: &Material, f: f64| Material { stiffness_scale: m.stiffness_scale * f / target, restitution: 1.0, ..m.clone() };
-        let mut ramp = |world: &mut World, t: f64| -> Result<(), String> {
-            let f = soft * (target / soft).powf((t / settings.stiffen_time).min(1.0));
-            world.set_material(ROCK_MATERIAL, elastic(&spec.material, f)).map_err(|e| e.to_string())?;
-            world.set_material(WALL_MATERIAL, elastic(&spec.wall_material, f)).map_err(|e| e.to_string())
-        };
+        let mut ramp = |world: &mut World, t: f64| set_elastic(world, spec, soft * (target / soft).powf((t / settings.stiffen_time).min(1.0)));
         ramp(&mut *self.world, 0.0)?;
         self.world.set_numerical_damping(settings.stiffen_damping);
         self.stiffness = target;
@@ -26,4 +21,17 @@ impl StageRun<'_> {
         ramp(&mut *self.world, settings.stiffen_time)?;
         Ok(report)
     }
+}
+
+/// Both materials made elastic (ε = 1) at the rock stiffness scale `f` (the wall's in the same
+/// proportion to its own). The switch from ε < 1 keeps each contact's δ_max, so a contact at
+/// rest on a Walton–Braun unloading line, F = K_nu (δ − δ_0), jumps to the loading line
+/// F = K_nl δ (3.6 times the force at δ = 0.9 δ_max for ε = 0.38): made at rest, it pushes the
+/// pile apart (measured: 331 rocks at rest, vmax 0.011 m/s, were at 0.98 m/s 500 steps later),
+/// so the settle makes it (`settle`) and the ramp starts from an elastic rest.
+pub(super) fn set_elastic(world: &mut World, spec: &BedSpec, f: f64) -> Result<(), String> {
+    let target = spec.material.stiffness_scale;
+    let elastic = |m: &Material| Material { stiffness_scale: m.stiffness_scale * f / target, restitution: 1.0, ..m.clone() };
+    world.set_material(ROCK_MATERIAL, elastic(&spec.material)).map_err(|e| e.to_string())?;
+    world.set_material(WALL_MATERIAL, elastic(&spec.wall_material)).map_err(|e| e.to_string())
 }

@@ -91,3 +91,34 @@ fn bad_settings_and_specs_are_named() {
     let err = deposit_bed(&spec, &DepositSettings::default(), &mut |_| Ok(())).unwrap_err();
     assert!(err.contains("bed.count = 0"), "{err}");
 }
+
+/// The largest rock speed |v| + |ω| r reported during each stage of a deposition of `spec` up to
+/// the first relax, where it is stopped.
+fn peak_speeds_up_to_the_relax(spec: &BedSpec) -> Vec<(&'static str, f64)> {
+    let mut peaks: Vec<(&'static str, f64)> = Vec::new();
+    let stopped = deposit_bed(spec, &DepositSettings::default(), &mut |p| {
+        if p.stage == "relax" {
+            return Err("stopped at the relax".into());
+        }
+        match peaks.last_mut() {
+            Some((stage, peak)) if *stage == p.stage => *peak = peak.max(p.max_speed),
+            _ => peaks.push((p.stage, p.max_speed)),
+        }
+        Ok(())
+    });
+    assert_eq!(stopped.unwrap_err(), "stopped at the relax");
+    peaks
+}
+
+#[test]
+fn the_stiffness_ramp_starts_from_an_elastic_rest_and_leaves_the_pile_still() {
+    // The settle ends at rest on elastic contacts (`stiffen::set_elastic`): made at the ramp's
+    // start instead, the switch from ε = 0.38 put every contact resting on an unloading line
+    // back on its loading line at once, and a 331-rock pile at rest (0.011 m/s) was at 0.98 m/s
+    // 500 steps later. This 80-rock pile peaks at 0.65 m/s in the ramp with the switch at its
+    // start, at 0.14 m/s ramped from an elastic rest.
+    let spec = BedSpec { count: 80, length: 0.8, width: 0.8, material: Material { stiffness_scale: 1.0, ..Material::ore() }, ..one_rock() };
+    let peaks = peak_speeds_up_to_the_relax(&spec);
+    let stiffen = peaks.iter().filter(|(s, _)| *s == "stiffen").map(|&(_, v)| v).fold(0.0, f64::max);
+    assert!(stiffen < 0.3, "peak speed in the ramp {stiffen:.3} m/s; per stage {peaks:?}");
+}
