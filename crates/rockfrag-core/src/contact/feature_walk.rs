@@ -117,8 +117,8 @@ pub const RIVALS: usize = 3;
 
 /// What a round of the walk saw around a facet, for keeping it (stage 1, `kept_facet`): how far
 /// the overlaps of its nearest neighbours lie above its own, how fast they can change with the
-/// relative pose, and how far b may turn relative to a before an edge-pair test among the
-/// neighbours can change its outcome.
+/// relative pose, and how far b may turn relative to a before a neighbour edge pair that is not
+/// a facet can become one.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Survey {
     /// The [`RIVALS`] + 1 neighbours of least overlap that are facets, in increasing overlap
@@ -127,9 +127,9 @@ pub struct Survey {
     pub nearest: [(f64, Feature, u32); RIVALS + 1],
     /// Largest rate among the neighbours that are facets (m; see [`super::facet_rates`]).
     pub rate: f64,
-    /// Least change of rotation (Frobenius norm of ΔR) at which one of the neighbours'
-    /// edge-pair tests may change its outcome, or the axis of one that is a facet turn
-    /// discontinuously (its edges' sine; ∞ if there are none).
+    /// Least change of rotation (Frobenius norm of ΔR) at which a neighbour edge pair that is
+    /// not a facet may become one, or the axis of one that is a facet turn discontinuously
+    /// (its edges' sine; ∞ if there are none).
     pub turn: f64,
 }
 
@@ -160,12 +160,17 @@ impl Round {
         }
     }
 
-    /// A neighbour edge pair, a facet or not.
+    /// A neighbour edge pair, a facet or not. One that is not bounds the turn by its test's
+    /// (it must not become a facet unseen); one that is, by its sine alone (its axis must turn
+    /// continuously for its rate to hold): should it cease to be a facet, the walk has one
+    /// candidate fewer, which cannot move it.
     fn edges(&mut self, test: EdgeTest) {
-        self.survey.turn = self.survey.turn.min(test.turn);
-        if let Some(c) = test.facet {
-            self.survey.turn = self.survey.turn.min(test.sine);
-            self.face(c, edge_rate(self.radius_b, test.spread, test.sine));
+        match test.facet {
+            None => self.survey.turn = self.survey.turn.min(test.turn),
+            Some(c) => {
+                self.survey.turn = self.survey.turn.min(test.sine);
+                self.face(c, edge_rate(self.radius_b, test.spread, test.sine));
+            }
         }
     }
 }

@@ -17,10 +17,11 @@
 //! bit for bit the walk's. Kept as one margin m = min_i (o_i − o_F) and one rate
 //! K = max_i k_i + k_F, the test is K ρ + 2τ < m. It also requires ρ below [`MAX_TURN`] and τ below
 //! [`MAX_SHIFT`] R_b (the rates use these caps), ρ below the turn at which an edge-pair test
-//! among F and its neighbours could change its outcome (a neighbour becoming a facet, or F
-//! ceasing to be one) and below the sine of the angle of each edge pair among them (so their
-//! axes turn continuously), and, for a face F, below the turn at which its support vertex could
-//! be overtaken by a neighbour vertex ([`super::shape::ContactShape::support_turn`]). When the
+//! among F's neighbours that is not a facet could become one (a neighbour that is a facet and
+//! ceases to be one is a candidate fewer for the walk, and an edge pair F's own evaluation runs
+//! its test again, finding no facet) and below the sine of the angle of each edge pair among F
+//! and its neighbours that is a facet (so their axes turn continuously), and, for a face F,
+//! below the turn at which its support vertex could be overtaken by a neighbour vertex ([`super::shape::ContactShape::support_turn`]). When the
 //! j neighbours of least overlap (the rivals, j ≤ [`RIVALS`]) are too close for the test, the
 //! margin m_j to the next one is tested instead, with ρ also below the turns at which the
 //! rivals' support vertices could be overtaken (an edge pair has none), and the rivals are
@@ -90,14 +91,15 @@ impl KeptFacet {
         let (rotation, translation) = frame.pose();
         let radius_b = b.bounding_radius;
         let kept = Kept::of(frame, facet.feature, facet.support);
-        // The facet's own rate and largest turn.
+        // The facet's own rate and largest turn (an edge pair's evaluation runs its test again:
+        // only its sine bounds the turn).
         let (rate, turn) = match kept {
             Kept::Nothing => (0.0, 0.0),
             Kept::FaceA { .. } => (face_a_rate(radius_b), kept.support_turn(frame)),
             Kept::FaceB { point, .. } => (face_b_rate((point - translation).length(), radius_b), kept.support_turn(frame)),
             Kept::Edges { a: edge_a, b: edge_b, .. } => {
                 let test = edge_test(&edge_a, &frame.placed(edge_b));
-                (edge_rate(radius_b, test.spread, test.sine), test.turn.min(test.sine))
+                (edge_rate(radius_b, test.spread, test.sine), test.sine)
             }
         };
         let rivals: [Kept; RIVALS] = std::array::from_fn(|j| Kept::of(frame, survey.nearest[j].1, survey.nearest[j].2));
@@ -122,16 +124,13 @@ impl KeptFacet {
     /// support, computed by the walk's formulas), `None` otherwise. When the margin to the
     /// nearest neighbours no longer certifies them, but the margin to the next one still
     /// certifies the others, those rivals are evaluated from their kept vectors: the facet is
-    /// the walk's if none has less overlap (the walk moves only to a neighbour of less overlap).
+    /// the walk's if none has less overlap (the walk moves only to a neighbour of less overlap;
+    /// an edge-pair rival that is no longer a facet is not one of its candidates).
     pub fn facet(&self, frame: &PairFrame) -> Option<Facet> {
         let rivals = self.certified(frame)?;
         let facet = self.kept.at(frame)?;
-        for rival in &self.rivals[..rivals] {
-            if rival.at(frame)?.overlap < facet.overlap {
-                return None;
-            }
-        }
-        Some(facet)
+        let overtaken = self.rivals[..rivals].iter().any(|rival| rival.at(frame).is_some_and(|r| r.overlap < facet.overlap));
+        (!overtaken).then_some(facet)
     }
 
     /// How many rivals must be evaluated for the margin to the next neighbour to certify the
@@ -245,7 +244,7 @@ mod tests {
     /// it, and that rival's place.
     fn overtaking_rival(kept: &KeptFacet, frame: &PairFrame) -> Option<usize> {
         let (rivals, facet) = (kept.certified(frame)?, kept.kept.at(frame)?);
-        kept.rivals[..rivals].iter().position(|rival| rival.at(frame).is_none_or(|r| r.overlap < facet.overlap))
+        kept.rivals[..rivals].iter().position(|rival| rival.at(frame).is_some_and(|r| r.overlap < facet.overlap))
     }
 
     /// b at `pose(step)` relative to a (rotation, translation), for `steps` steps from a walk
