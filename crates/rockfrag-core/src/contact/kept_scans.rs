@@ -8,14 +8,18 @@ use crate::math::Vec3;
 
 /// The face of a shape most aligned with a direction, kept from step to step with what
 /// certifies it: each face's alignment n·d changes by at most |Δd| when d changes (unit
-/// normals), so while 2|d − d_scan| is below the margin between the best and the second-best
-/// alignment at the scan, the best face is the same and the scan of every face (a few cache
-/// misses each on a bed of thousands of shapes) is not needed.
+/// normals), so while 2|d − d_scan| is below the margin between the best and the third-best
+/// alignment at the scan, the best face is one of the two best at the scan, and comparing
+/// those two replaces the scan of every face (a few cache misses each on a bed of thousands of
+/// shapes). Two are kept, not one: a contact normal near an edge of the shape has two faces
+/// nearly tied, whose margin alone ran out within a step or two (on the impact benchmark 250
+/// scans per step with the best face kept alone, 7 with the best two).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AlignedFace {
-    face: u32,
-    /// Its normal (so that a kept face is not read from the shape).
-    normal: Vec3,
+    /// The best and the second best face at the scan.
+    faces: [u32; 2],
+    /// Their normals (so that kept faces are not read from the shape).
+    normals: [Vec3; 2],
     direction: Vec3,
     margin: f64,
 }
@@ -23,7 +27,7 @@ pub struct AlignedFace {
 impl Default for AlignedFace {
     /// Nothing kept: the next query scans.
     fn default() -> Self {
-        AlignedFace { face: 0, normal: Vec3::ZERO, direction: Vec3::ZERO, margin: -1.0 }
+        AlignedFace { faces: [0; 2], normals: [Vec3::ZERO; 2], direction: Vec3::ZERO, margin: -1.0 }
     }
 }
 
@@ -47,14 +51,17 @@ impl Default for KeptSupport {
 
 impl ContactShape {
     /// [`Self::most_aligned_face`] of a unit direction `d`, the same face and alignment, taken
-    /// from `kept` while that certifies it (see [`AlignedFace`]; the alignment is recomputed as
-    /// the scan computes it) and scanned and kept otherwise.
+    /// from `kept` while that certifies it (see [`AlignedFace`]; the two kept faces' alignments
+    /// are computed as the scan computes them, and of equal ones the lower index wins, as in
+    /// the scan) and scanned and kept otherwise.
     pub fn most_aligned_face_kept(&self, d: Vec3, kept: &mut AlignedFace) -> (usize, f64) {
         if 2.0 * (d - kept.direction).length() + 1e-12 < kept.margin {
-            return (kept.face as usize, kept.normal.dot(d));
+            let ([f, g], [a, b]) = (kept.faces, kept.normals.map(|n| n.dot(d)));
+            return if b > a || b == a && g < f { (g as usize, b) } else { (f as usize, a) };
         }
-        let (f, best, second) = self.most_aligned_face_and_runner_up(d);
-        *kept = AlignedFace { face: f as u32, normal: self.face_normals[f], direction: d, margin: best - second };
+        let top = self.most_aligned_faces(d);
+        let ((f, best), (g, _)) = (top.first, top.second);
+        *kept = AlignedFace { faces: [f as u32, g as u32], normals: [self.face_normals[f], self.face_normals[g]], direction: d, margin: best - top.third };
         (f, best)
     }
 }
@@ -91,5 +98,32 @@ mod tests {
             reused += usize::from(kept == before);
         }
         assert!(reused > 10000 && reused < 20000, "{reused} of 20000 queries reused the kept support: both ways must be tested");
+    }
+
+    #[test]
+    fn a_kept_pair_of_faces_gives_the_scans_face_across_their_edge() {
+        // A direction rocking across each edge of a rock, between the normals of its two faces:
+        // the kept answer is the scan's at every step, and it is the runner-up kept at the
+        // last scan in many of them.
+        let shape = ContactShape::new(&crate::geometry::random_rock(0.2, 4, &crate::geometry::RockParams::default()).unwrap()).unwrap();
+        let (mut runner_up, mut scans, mut queries) = (0, 0, 0);
+        for edge in &shape.edges {
+            let [n0, n1] = edge.normals;
+            let mut kept = AlignedFace::default();
+            for step in 0..40 {
+                let d = (n0 + n1 + (n1 - n0) * (0.02 * (0.3 * step as f64).sin())).normalize();
+                let before = kept;
+                let got = shape.most_aligned_face_kept(d, &mut kept);
+                let scan = shape.most_aligned_face(d);
+                assert_eq!((got.0, got.1.to_bits()), (scan.0, scan.1.to_bits()), "direction {d:?}");
+                queries += 1;
+                if kept == before {
+                    runner_up += usize::from(got.0 == before.faces[1] as usize);
+                } else {
+                    scans += 1;
+                }
+            }
+        }
+        assert!(runner_up > queries / 10 && scans < queries / 4, "of {queries} queries {runner_up} gave the kept runner-up, {scans} scanned");
     }
 }

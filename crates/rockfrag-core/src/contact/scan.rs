@@ -42,30 +42,37 @@ impl Scan {
         (1..LANES).fold((index[0], best[0]), |(i, b), l| if best[l] > b || best[l] == b && index[l] < i { (index[l], best[l]) } else { (i, b) })
     }
 
-    /// [`Scan::argmax`] (the same index and value, bit for bit) and the largest v · d of the
-    /// other vectors (the runner-up, −∞ if there is none; of −0 and +0 the first in the
-    /// lanes' order), in one pass: what a margin between the best and the second best needs,
-    /// without a second pass over the vectors. The padding is left out (a repeat of vector 0
-    /// would be its own runner-up); it never decides `argmax`'s answer either, so leaving it
-    /// out gives the same index and value.
-    pub fn argmax_and_runner_up(&self, d: Vec3) -> (usize, f64, f64) {
-        let mut best = [f64::NEG_INFINITY; LANES];
-        let mut second = [f64::NEG_INFINITY; LANES];
-        let mut index = [0usize; LANES];
+    /// [`Scan::argmax`] (the same index and value, bit for bit), the runner-up and the third
+    /// largest v · d, in one pass: what keeping the best two vectors with the margin to the
+    /// third needs, without a second pass. Scanned in index order with strict comparisons, so
+    /// the first of equal maxima leads, as in `argmax`; the padding is left out (a repeat of
+    /// vector 0 would be its own runner-up), and it never decides `argmax`'s answer either.
+    pub fn leaders(&self, d: Vec3) -> Leaders {
+        let mut top = Leaders { first: (0, f64::NEG_INFINITY), second: (0, f64::NEG_INFINITY), third: f64::NEG_INFINITY };
         for (k, [x, y, z]) in self.blocks.iter().enumerate() {
-            for l in 0..LANES {
-                let i = k * LANES + l;
-                let real = i < self.len;
+            for l in 0..LANES.min(self.len - k * LANES) {
                 let dot = x[l] * d.x + y[l] * d.y + z[l] * d.z;
-                let better = real && dot > best[l];
-                second[l] = if better { best[l] } else if real && dot > second[l] { dot } else { second[l] };
-                best[l] = if better { dot } else { best[l] };
-                index[l] = if better { i } else { index[l] };
+                if dot > top.first.1 {
+                    (top.third, top.second, top.first) = (top.second.1, top.first, (k * LANES + l, dot));
+                } else if dot > top.second.1 {
+                    (top.third, top.second) = (top.second.1, (k * LANES + l, dot));
+                } else if dot > top.third {
+                    top.third = dot;
+                }
             }
         }
-        let (i, b, lane) = (1..LANES).fold((index[0], best[0], 0), |(i, b, m), l| if best[l] > b || best[l] == b && index[l] < i { (index[l], best[l], l) } else { (i, b, m) });
-        // The runner-up: the winner's lane's second best, or another lane's best.
-        let runner_up = (0..LANES).map(|l| if l == lane { second[l] } else { best[l] }).fold(f64::NEG_INFINITY, f64::max);
-        (i, b, runner_up)
+        top
     }
 }
+
+/// The vectors of a [`Scan`] leading along a direction d ([`Scan::leaders`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Leaders {
+    /// [`Scan::argmax`]: the index and v · d of the best vector.
+    pub first: (usize, f64),
+    /// The index and v · d of the best of the others ((0, −∞) if there are none).
+    pub second: (usize, f64),
+    /// The largest v · d of the vectors other than these two (−∞ if there are none).
+    pub third: f64,
+}
+

@@ -4,7 +4,7 @@
 //! normals of n·d) as [`Scan`]s. The support function is also the [`SupportMap`] that parry's
 //! GJK/EPA call (faster than parry's own hull, which scans an array of points with a branch per
 //! point).
-use super::scan::Scan;
+use super::scan::{Leaders, Scan};
 use super::topology::Topology;
 use crate::geometry::ConvexPolyhedron;
 use crate::math::Vec3;
@@ -144,10 +144,10 @@ impl ContactShape {
         self.face_scan.argmax(d)
     }
 
-    /// [`Self::most_aligned_face`] (the same face and alignment) and the largest alignment of
-    /// the other faces (−∞ for a shape of one face), in one scan.
-    pub fn most_aligned_face_and_runner_up(&self, d: Vec3) -> (usize, f64, f64) {
-        self.face_scan.argmax_and_runner_up(d)
+    /// [`Self::most_aligned_face`] (the same face and alignment), the runner-up face and the
+    /// third largest alignment, in one scan ([`Scan::leaders`]).
+    pub fn most_aligned_faces(&self, d: Vec3) -> Leaders {
+        self.face_scan.leaders(d)
     }
 }
 
@@ -197,11 +197,7 @@ mod tests {
             let best = alignments.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let f = alignments.iter().position(|&x| x == best).unwrap();
             assert_eq!(shape.most_aligned_face(d), (f, best), "direction {d:?}");
-            // With the runner-up: the largest alignment of the other faces (−0 and +0 tie:
-            // which of them comes out is the order's, as with `f64::max`).
-            let runner_up = alignments.iter().enumerate().filter(|&(g, _)| g != f).map(|(_, &x)| x).fold(f64::NEG_INFINITY, f64::max);
-            let (g, b, r) = shape.most_aligned_face_and_runner_up(d);
-            assert!((g, b.to_bits()) == (f, best.to_bits()) && r == runner_up, "direction {d:?}: {:?}", (g, b, r));
+            assert_leaders(&shape, d);
             // Kept from a nearby direction, the face and alignment are the scan's.
             let mut kept = AlignedFace::default();
             shape.most_aligned_face_kept((d + Vec3::new(next(), next(), next()) * 0.01).normalize(), &mut kept);
@@ -212,8 +208,22 @@ mod tests {
         assert!(reuses > 100 && reuses < 1000, "{reuses} of 1000 queries reused the kept face: both ways must be tested");
     }
 
+    /// The leading faces along `d` are the scan's best face (bit for bit), the best of the
+    /// others and the best alignment of the rest (−0 and +0 tie: which of them comes out is
+    /// the order's, as with `f64::max`).
+    fn assert_leaders(shape: &ContactShape, d: Vec3) {
+        let alignments: Vec<f64> = shape.face_normals.iter().map(|n| n.dot(d)).collect();
+        let top = shape.most_aligned_faces(d);
+        let ((f, best), (g, second)) = (top.first, top.second);
+        let (scan_f, scan_best) = shape.most_aligned_face(d);
+        assert!((f, best.to_bits()) == (scan_f, scan_best.to_bits()), "direction {d:?}: {top:?}");
+        let best_of = |skip: &[usize]| alignments.iter().enumerate().filter(|(h, _)| !skip.contains(h)).map(|(_, &x)| x).fold(f64::NEG_INFINITY, f64::max);
+        assert!(g != f && alignments[g] == second && second == best_of(&[f]), "direction {d:?}: {top:?}");
+        assert!(top.third == best_of(&[f, g]), "direction {d:?}: {top:?}");
+    }
+
     #[test]
-    fn the_runner_up_face_is_the_best_of_the_others_on_rocks() {
+    fn the_leading_faces_are_the_best_three_on_rocks() {
         // Rocks of 60 vertices (their faces leave padding lanes or not), random directions and
         // each face's own normal (face 0 among them: the padding repeats it).
         let mut next = uniform(3);
@@ -221,10 +231,7 @@ mod tests {
             let shape = ContactShape::new(&crate::geometry::random_rock(0.2, seed, &crate::geometry::RockParams::default()).unwrap()).unwrap();
             let directions: Vec<Vec3> = shape.face_normals.iter().copied().chain((0..300).map(|_| Vec3::new(next(), next(), next()))).collect();
             for d in directions {
-                let (f, best) = shape.most_aligned_face(d);
-                let runner_up = shape.face_normals.iter().enumerate().filter(|&(g, _)| g != f).map(|(_, n)| n.dot(d)).fold(f64::NEG_INFINITY, f64::max);
-                let (g, b, r) = shape.most_aligned_face_and_runner_up(d);
-                assert!((g, b.to_bits()) == (f, best.to_bits()) && r == runner_up, "seed {seed}, direction {d:?}: {:?}", (g, b, r));
+                assert_leaders(&shape, d);
             }
         }
     }
