@@ -1,9 +1,11 @@
-//! The force pass of a step: narrow phase over the candidate pairs (parallel), contact laws
-//! (parallel), then accumulation onto the bodies (`super::accumulate`: two fixed halves of
-//! the pairs on two threads, the same sums on any number of threads). Pairs whose two sides
-//! are asleep or fixed are frozen: not recomputed, their forces kept. A body pair whose gate (`contact::history::PairGate`) shows a
-//! clearance larger than the bodies' reach over the step is apart and open: the three passes
-//! read only its gate.
+//! The force pass of a step: narrow phase and contact laws of the body pairs in one parallel
+//! pass (each pair's laws right after its narrow phase, while its state and cache are in the
+//! processor's cache), the wall pairs' narrow phase and laws, then accumulation onto the bodies
+//! (`super::accumulate`: two fixed halves of the pairs on two threads, the same sums on any
+//! number of threads). Pairs whose two sides are asleep or fixed are frozen: not recomputed,
+//! their forces kept. A body pair whose gate (`contact::history::PairGate`) shows a clearance
+//! larger than the bodies' reach over the step is apart and open: the passes read only its
+//! gate.
 use super::body::Bodies;
 use super::error::EngineError;
 use super::parallel::{each_light_mut, each_mut, each_mut2, each_selected_mut3, prefetch};
@@ -232,7 +234,9 @@ fn contact_damping(cx: &LawContext, p: &PairState, law: &PairLaw, normal_force: 
 
 impl World {
     /// Contact forces at the current positions; `dt` turns velocities into tangential
-    /// displacement (0 re-evaluates without moving). Returns (narrow, laws) seconds.
+    /// displacement (0 re-evaluates without moving). Returns (narrow, laws) seconds: the body
+    /// pairs' narrow phase and laws with the wall pairs' narrow phase, then the wall pairs'
+    /// laws and the accumulation.
     pub(super) fn compute_forces(&mut self, dt: f64) -> Result<(f64, f64), EngineError> {
         let t0 = Instant::now();
         let b = &self.bodies;
@@ -247,11 +251,21 @@ impl World {
             self.gates.clear();
             self.gates.extend(self.pairs.states.iter().zip(&self.pairs.caches).map(|(p, cache)| PairGate::of(p, cache)));
         }
+        let walls = &self.walls;
+        let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, charge_newborns: self.charge_newborns, dt, contact_damping: self.contact_damping, periodic };
+        // A pair's laws read its geometry and the bodies alone, which no other pair's narrow
+        // phase or laws write: run right after its narrow phase they give the same bits as in a
+        // pass of their own, without reading the pair's state from memory a second time (on the
+        // impact benchmark the laws' pass over the touching pairs' scattered states took a fifth
+        // of the step). The cache is read only for a manifold (the laws of the other pairs read
+        // their states alone).
         each_selected_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, _, gate, _| gate_open(b, gate, reach), |p, cache| {
             prefetch(p);
             prefetch(cache);
-        }, |_, p, gate, cache| narrow_body_pair(b, narrow, p, gate, cache, periodic));
-        let walls = &self.walls;
+        }, |_, p, gate, cache| {
+            narrow_body_pair(b, narrow, p, gate, cache, periodic);
+            apply_laws(&cx, p, if gate.manifold { cache.manifold.as_deref_mut() } else { None });
+        });
         each_mut2(&mut self.wall_pairs.states, &mut self.wall_pairs.caches, |_, p, near| {
             if active(b, p) {
                 let w = walls[p.ib];
@@ -259,12 +273,6 @@ impl World {
             }
         });
         let t1 = Instant::now();
-        let cx = LawContext { bodies: b, materials: &self.materials, walls, tangential_ratio: self.tangential_ratio, partition: self.partition, charge_newborns: self.charge_newborns, dt, contact_damping: self.contact_damping, periodic };
-        // The cache is read only for a manifold (the laws of the other pairs read their
-        // states alone).
-        each_selected_mut3(&mut self.pairs.states, &mut self.gates, &mut self.pairs.caches, |_, _, gate, _| gate.evaluated, |p, _| prefetch(p), |_, p, gate, cache| {
-            apply_laws(&cx, p, if gate.manifold { cache.manifold.as_deref_mut() } else { None });
-        });
         each_mut(&mut self.wall_pairs.states, |_, p| {
             if active(cx.bodies, p) {
                 apply_laws(&cx, p, None);
