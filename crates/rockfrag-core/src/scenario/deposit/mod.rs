@@ -48,9 +48,12 @@
 //!    The switch is made at the settle's start, at the soft stiffness: it puts the contacts that
 //!    rest on a Walton–Braun unloading line back on their loading line, F = K_nl δ instead of
 //!    K_nu (δ − δ_0), which pushes a pile at rest apart. Made at the ramp's start (until
-//!    2026-12-18), it set a 331-rock pile at f_s = 1 moving at up to 0.98 m/s, and the relax at
-//!    full stiffness then took 1.5–2.6 s simulated (300 000–480 000 steps, two thirds of a bed's
-//!    cost); made in the settle, the ramp leaves it at 0.04 m/s and the relax takes 0.35 s.
+//!    2026-12-18), it set a 331-rock pile (2 d deep) at f_s = 1 moving at up to 0.98 m/s and its
+//!    relax at full stiffness took 3.4 s simulated; made in the settle, the ramp leaves it at
+//!    0.04 m/s and the relax takes 0.35 s. Deeper beds still leave the ramp at 0.1–0.9 m/s and
+//!    relax for 1–1.4 s (an 826-rock bed 5 d deep: 232 500 relax steps; a 500-rock column 19 d
+//!    deep: its kinetic energy grows as the ramp stiffens it, ramped over 0.2 s or 1 s alike):
+//!    not the ramp's speed, the contacts' creep (issue #13), which grows with the stiffness.
 //! 6. On request, the contact history ([`rest_bed`], `bed.contact_history`): rebuilt from its
 //!    poses, a bed's contacts have no tangential springs, and each rock is out of balance by the
 //!    friction that held it; the bed relaxed once more in a fresh world grows them, and its poses
