@@ -35,12 +35,14 @@ pub struct Polygon<P: ClipPoint = Vec3> {
     buffers: [[P; MAX_POLYGON]; 2],
     current: usize,
     len: usize,
+    /// The points' signed distances from the plane of the clip under way.
+    distances: [f64; MAX_POLYGON],
 }
 
 impl<P: ClipPoint> Polygon<P> {
     /// An empty polygon.
     pub fn new() -> Self {
-        Polygon { buffers: [[P::default(); MAX_POLYGON]; 2], current: 0, len: 0 }
+        Polygon { buffers: [[P::default(); MAX_POLYGON]; 2], current: 0, len: 0, distances: [0.0; MAX_POLYGON] }
     }
 
     /// Remove every point.
@@ -69,13 +71,20 @@ impl<P: ClipPoint> Polygon<P> {
     }
 
     /// [`Polygon::clip`] by the plane labelled `plane` (handed to the crossings it makes).
+    /// Each point's signed distance from the plane is computed once, for the test of a plane
+    /// that cuts nothing or everything and for the crossings (the same values as computed per
+    /// edge: a cut triangle's three distances were computed three times each).
     pub fn clip_by(&mut self, normal: Vec3, offset: f64, plane: u16) -> bool {
-        // A plane that cuts nothing or everything: no copy (the same points as the loop).
+        let count = self.len;
+        let [first, second] = &mut self.buffers;
+        let (pts, out) = if self.current == 0 { (&first[..count], second) } else { (&second[..count], first) };
+        let distances = &mut self.distances[..count];
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for p in self.points() {
-            let d = normal.dot(p.position()) - offset;
-            (lo, hi) = (lo.min(d), hi.max(d));
+        for (d, p) in distances.iter_mut().zip(pts) {
+            *d = normal.dot(p.position()) - offset;
+            (lo, hi) = (lo.min(*d), hi.max(*d));
         }
+        // A plane that cuts nothing or everything: no copy (the same points as the loop).
         if hi <= 0.0 {
             return true;
         }
@@ -83,8 +92,6 @@ impl<P: ClipPoint> Polygon<P> {
             self.len = 0;
             return true;
         }
-        let [first, second] = &mut self.buffers;
-        let (pts, out) = if self.current == 0 { (&first[..self.len], second) } else { (&second[..self.len], first) };
         let mut len = 0;
         let mut push = |p: P| {
             if len == MAX_POLYGON {
@@ -94,9 +101,9 @@ impl<P: ClipPoint> Polygon<P> {
             len += 1;
             true
         };
-        for (k, &p) in pts.iter().enumerate() {
-            let q = pts[(k + 1) % pts.len()];
-            let (dp, dq) = (normal.dot(p.position()) - offset, normal.dot(q.position()) - offset);
+        for k in 0..count {
+            let next = if k + 1 == count { 0 } else { k + 1 };
+            let (p, q, dp, dq) = (pts[k], pts[next], distances[k], distances[next]);
             if dp <= 0.0 && !push(p) {
                 return false;
             }

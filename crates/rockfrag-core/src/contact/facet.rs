@@ -191,6 +191,8 @@ impl Edge {
 
 /// The outcome of the Minkowski-face test of two edges, and how far it is from changing.
 pub(super) struct EdgeTest {
+    /// The two edges (a's, b's).
+    pub(super) edges: (u32, u32),
     /// The facet, if the edges' arcs cross.
     pub(super) facet: Option<Facet>,
     /// The least change of rotation of b relative to a (Frobenius norm of ΔR) at which the
@@ -220,17 +222,17 @@ pub(super) fn edge_test(a: &Edge, b: &Edge) -> EdgeTest {
         // Not a facet while one failing condition keeps failing.
         let failing = |holds: bool, t: f64| if holds { 0.0 } else { t };
         let turn = failing(crossing_b, tb0.min(tb1)).max(failing(crossing_a, ta0.min(ta1))).max(failing(same_side, tb0.min(ta1)));
-        return EdgeTest { facet: None, turn, sine: 0.0, spread: 0.0 };
+        return EdgeTest { edges: (a.index, b.index), facet: None, turn, sine: 0.0, spread: 0.0 };
     }
     let turn = tb0.min(tb1).min(ta0).min(ta1);
     let cross = a.direction.cross(b.direction);
     let sine = cross.length() * a.inverse_length * b.inverse_length;
     let Some(axis) = cross.try_normalize() else {
-        return EdgeTest { facet: None, turn: 0.0, sine, spread: 0.0 };
+        return EdgeTest { edges: (a.index, b.index), facet: None, turn: 0.0, sine, spread: 0.0 };
     };
     let axis = if axis.dot(a.n0 + a.n1) < 0.0 { -axis } else { axis };
     let facet = Facet { feature: Feature::Edges(a.index, b.index), axis, overlap: axis.dot(a.point - b.point), support: 0 };
-    EdgeTest { facet: Some(facet), turn, sine, spread: (a.point - b.point).length() }
+    EdgeTest { edges: (a.index, b.index), facet: Some(facet), turn, sine, spread: (a.point - b.point).length() }
 }
 
 /// [`edge_test`]'s facet.

@@ -115,6 +115,10 @@ fn other_face(edge: &EdgeRecord, f: u32) -> u32 {
 /// the margin to the next neighbour certifies the others.
 pub const RIVALS: usize = 3;
 
+/// Neighbour edge pairs that are not facets, of least turn, watched by the kept facet: their
+/// tests are run again when their turn runs out, instead of a walk.
+pub const WATCHED: usize = 8;
+
 /// What a round of the walk saw around a facet, for keeping it (stage 1, `kept_facet`): how far
 /// the overlaps of its nearest neighbours lie above its own, how fast they can change with the
 /// relative pose, and how far b may turn relative to a before a neighbour edge pair that is not
@@ -128,14 +132,17 @@ pub struct Survey {
     /// Largest rate among the neighbours that are facets (m; see [`super::facet_rates`]).
     pub rate: f64,
     /// Least change of rotation (Frobenius norm of ΔR) at which a neighbour edge pair that is
-    /// not a facet may become one, or the axis of one that is a facet turn discontinuously
-    /// (its edges' sine; ∞ if there are none).
+    /// not a facet and not watched may become one, or the axis of one that is a facet turn
+    /// discontinuously (its edges' sine; ∞ if there are none).
     pub turn: f64,
+    /// The [`WATCHED`] neighbour edge pairs that are not facets of least turn at which they may
+    /// become one, in increasing turn: turn, a's edge, b's edge (∞ where there are fewer).
+    pub watched: [(f64, u32, u32); WATCHED],
 }
 
 impl Survey {
     /// Nothing seen.
-    const EMPTY: Survey = Survey { nearest: [(f64::INFINITY, Feature::Unknown, 0); RIVALS + 1], rate: 0.0, turn: f64::INFINITY };
+    const EMPTY: Survey = Survey { nearest: [(f64::INFINITY, Feature::Unknown, 0); RIVALS + 1], rate: 0.0, turn: f64::INFINITY, watched: [(f64::INFINITY, 0, 0); WATCHED] };
 }
 
 /// One round of the walk: the best facet so far and the survey of the neighbours.
@@ -160,13 +167,27 @@ impl Round {
         }
     }
 
-    /// A neighbour edge pair, a facet or not. One that is not bounds the turn by its test's
-    /// (it must not become a facet unseen); one that is, by its sine alone (its axis must turn
-    /// continuously for its rate to hold): should it cease to be a facet, the walk has one
-    /// candidate fewer, which cannot move it.
+    /// A neighbour edge pair, a facet or not. One that is not is watched if its turn is among
+    /// the [`WATCHED`] least, else bounds the turn by its test's (it must not become a facet
+    /// unseen); one that is, by its sine alone (its axis must turn continuously for its rate to
+    /// hold): should it cease to be a facet, the walk has one candidate fewer, which cannot
+    /// move it.
     fn edges(&mut self, test: EdgeTest) {
         match test.facet {
-            None => self.survey.turn = self.survey.turn.min(test.turn),
+            None => {
+                let watched = &mut self.survey.watched;
+                let (ea, eb) = test.edges;
+                let dropped = match watched.iter().position(|w| test.turn < w.0) {
+                    Some(k) => {
+                        let last = watched[WATCHED - 1].0;
+                        watched.copy_within(k..WATCHED - 1, k + 1);
+                        watched[k] = (test.turn, ea, eb);
+                        last
+                    }
+                    None => test.turn,
+                };
+                self.survey.turn = self.survey.turn.min(dropped);
+            }
             Some(c) => {
                 self.survey.turn = self.survey.turn.min(test.sine);
                 self.face(c, edge_rate(self.radius_b, test.spread, test.sine));

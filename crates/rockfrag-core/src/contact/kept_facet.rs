@@ -17,7 +17,8 @@
 //! bit for bit the walk's. Kept as one margin m = min_i (o_i − o_F) and one rate
 //! K = max_i k_i + k_F, the test is K ρ + 2τ < m. It also requires ρ below [`MAX_TURN`] and τ below
 //! [`MAX_SHIFT`] R_b (the rates use these caps), ρ below the turn at which an edge-pair test
-//! among F's neighbours that is not a facet could become one (a neighbour that is a facet and
+//! among F's neighbours that is not a facet could become one (but for the watched ones, below)
+//! (a neighbour that is a facet and
 //! ceases to be one is a candidate fewer for the walk, and an edge pair F's own evaluation runs
 //! its test again, finding no facet) and below the sine of the angle of each edge pair among F
 //! and its neighbours that is a facet (so their axes turn continuously), and, for a face F,
@@ -29,11 +30,21 @@
 //! is the walk's if none has less overlap. Two faces resting flat on each other are such a
 //! cluster of near-tied facets: the face of a, the face of b and the pairs of their edges.
 //!
+//! In such a cluster the edge pairs of the two faces that are not facets are near the turn at
+//! which they become one (their Gauss arcs meet near the faces' normals), and their least turn
+//! ran out within a few dozen steps, each a walk that found the same facet (on the impact
+//! benchmark 127 walks per step, 4 of them to another facet). So the [`WATCHED`] of least turn
+//! are watched instead: kept by their edges' indices with a pose (first the survey's) and the
+//! least turn of their tests at it; when b has turned by that much from it, their tests are
+//! run again at the new pose from the shapes' edges (the walk's own test), and if none is a
+//! facet the new pose and turn are kept, else the walk runs. Two reads of edge records per
+//! watched pair, against the walk's rounds of face and edge evaluations and a new survey.
+//!
 //! This certificate is this project's own (kept-face margins as in `kept_scans::AlignedFace`,
 //! applied to the separating-axis facets of Gregorius's walk).
 use super::facet::{edge_pair, edge_test, Edge, Facet, Feature, PairFrame};
 use super::facet_rates::{edge_rate, face_a_rate, face_b_rate, MAX_SHIFT, MAX_TURN};
-use super::feature_walk::{Survey, RIVALS};
+use super::feature_walk::{Survey, RIVALS, WATCHED};
 use crate::math::{Mat3, Vec3};
 
 /// What a facet's overlap is computed from, in each body's frame.
@@ -72,12 +83,19 @@ pub struct KeptFacet {
     turn: f64,
     /// Largest |Δt| certified (m).
     shift: f64,
+    /// The watched neighbour edge pairs (a's edge, b's edge; module doc), `None` where there
+    /// are fewer.
+    watched: [Option<(u32, u32)>; WATCHED],
+    /// The relative rotation of b in a's frame at which their tests were last run.
+    watch_rotation: Mat3,
+    /// The least turn from `watch_rotation` at which one of their tests may change its outcome.
+    watch_turn: f64,
 }
 
 impl Default for KeptFacet {
     /// Nothing kept: never reused.
     fn default() -> Self {
-        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margins: [-1.0; RIVALS + 1], rivals: [Kept::Nothing; RIVALS], rival_turns: [0.0; RIVALS], rate: 0.0, turn: 0.0, shift: 0.0 }
+        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margins: [-1.0; RIVALS + 1], rivals: [Kept::Nothing; RIVALS], rival_turns: [0.0; RIVALS], rate: 0.0, turn: 0.0, shift: 0.0, watched: [None; WATCHED], watch_rotation: Mat3::IDENTITY, watch_turn: 0.0 }
     }
 }
 
@@ -92,11 +110,11 @@ impl KeptFacet {
         let radius_b = b.bounding_radius;
         let kept = Kept::of(frame, facet.feature, facet.support);
         // The facet's own rate and largest turn (an edge pair's evaluation runs its test again:
-        // only its sine bounds the turn).
+        // only its sine bounds the turn; a face's support vertex is watched).
         let (rate, turn) = match kept {
             Kept::Nothing => (0.0, 0.0),
-            Kept::FaceA { .. } => (face_a_rate(radius_b), kept.support_turn(frame)),
-            Kept::FaceB { point, .. } => (face_b_rate((point - translation).length(), radius_b), kept.support_turn(frame)),
+            Kept::FaceA { .. } => (face_a_rate(radius_b), f64::INFINITY),
+            Kept::FaceB { point, .. } => (face_b_rate((point - translation).length(), radius_b), f64::INFINITY),
             Kept::Edges { a: edge_a, b: edge_b, .. } => {
                 let test = edge_test(&edge_a, &frame.placed(edge_b));
                 (edge_rate(radius_b, test.spread, test.sine), test.sine)
@@ -117,6 +135,9 @@ impl KeptFacet {
             rate: survey.rate + rate,
             turn: survey.turn.min(turn).min(MAX_TURN),
             shift: MAX_SHIFT * radius_b,
+            watched: survey.watched.map(|(turn, ea, eb)| turn.is_finite().then_some((ea, eb))),
+            watch_rotation: rotation,
+            watch_turn: survey.watched[0].0.min(kept.support_turn(frame)),
         }
     }
 
@@ -125,12 +146,37 @@ impl KeptFacet {
     /// nearest neighbours no longer certifies them, but the margin to the next one still
     /// certifies the others, those rivals are evaluated from their kept vectors: the facet is
     /// the walk's if none has less overlap (the walk moves only to a neighbour of less overlap;
-    /// an edge-pair rival that is no longer a facet is not one of its candidates).
-    pub fn facet(&self, frame: &PairFrame) -> Option<Facet> {
+    /// an edge-pair rival that is no longer a facet is not one of its candidates), and if the
+    /// watched edge pairs are still no facets (module doc; their pose and turn are kept anew
+    /// when their tests are run again).
+    pub fn facet(&mut self, frame: &PairFrame) -> Option<Facet> {
         let rivals = self.certified(frame)?;
         let facet = self.kept.at(frame)?;
         let overtaken = self.rivals[..rivals].iter().any(|rival| rival.at(frame).is_some_and(|r| r.overlap < facet.overlap));
-        (!overtaken).then_some(facet)
+        (!overtaken && self.watch(frame)).then_some(facet)
+    }
+
+    /// Whether no watched edge pair is a facet and a face's kept support vertex is still the
+    /// walk's at the pose of `frame`: certain while b has turned less than `watch_turn` from
+    /// `watch_rotation`, else the pairs' tests and the support's climb are run again from the
+    /// shapes, and if they hold this pose and their least turn are kept.
+    fn watch(&mut self, frame: &PairFrame) -> bool {
+        let (rotation, _) = frame.pose();
+        if frobenius(rotation - self.watch_rotation) < self.watch_turn {
+            return true;
+        }
+        let Some(mut turn) = self.kept.supported(frame) else {
+            return false;
+        };
+        for &(ea, eb) in self.watched.iter().flatten() {
+            let test = edge_test(&frame.edge_a(ea), &frame.edge_b(eb));
+            if test.facet.is_some() {
+                return false;
+            }
+            turn = turn.min(test.turn);
+        }
+        (self.watch_rotation, self.watch_turn) = (rotation, turn);
+        true
     }
 
     /// How many rivals must be evaluated for the margin to the next neighbour to certify the
@@ -184,6 +230,20 @@ impl Kept {
         }
     }
 
+    /// For a face, whether its kept support vertex is, at the pose of `frame`, the vertex the
+    /// walk's evaluation of the face climbs to from it (`PairFrame::face_a`, `PairFrame::face_b`:
+    /// the same direction, the same comparisons): then `Some` of the turn from this pose below
+    /// which it stays so ([`Self::support_turn`]); `Some(∞)` for an edge pair.
+    fn supported(&self, frame: &PairFrame) -> Option<f64> {
+        let (shape, d, v) = match *self {
+            Kept::Nothing => return None,
+            Kept::Edges { .. } => return Some(f64::INFINITY),
+            Kept::FaceA { normal, support, .. } => (frame.b, frame.rt * -normal, support as usize),
+            Kept::FaceB { normal, support, .. } => (frame.a, -(frame.r * normal), support as usize),
+        };
+        (shape.support_from(d, v).0 == v).then(|| shape.support_turn(v, d))
+    }
+
     /// The facet computed from the kept vectors at the pose of `frame` (by the walk's formulas).
     fn at(&self, frame: &PairFrame) -> Option<Facet> {
         match *self {
@@ -225,6 +285,8 @@ mod tests {
         overtaken_later: usize,
         /// Steps where the walk's facet changed.
         changes: usize,
+        /// Steps served by the kept facet after the watched edge pairs' tests were run again.
+        rewatched: usize,
     }
 
     /// `kept` with the facet itself put first among its rivals (its overlap is never less than
@@ -268,9 +330,11 @@ mod tests {
                 same(k);
             }
             seen.overtaken_later += usize::from(overtaking_rival(&inert, &frame).is_some());
+            let watched_at = kept.watch_rotation;
             match kept.facet(&frame) {
                 Some(k) => {
                     same(k);
+                    seen.rewatched += usize::from(kept.watch_rotation != watched_at);
                     assert_eq!(kept.witness_mid(&frame, &k), frame.witness_mid(&walked), "step {step}");
                     seen.reused[kept.certified(&frame).expect("certified").min(2)] += 1;
                 }
@@ -332,10 +396,11 @@ mod tests {
             };
             let t = track_poses(&a, &b, pose, n, 6000);
             seen.reused.iter_mut().zip(t.reused).for_each(|(x, y)| *x += y);
-            seen.changes += t.changes;
+            (seen.changes, seen.rewatched) = (seen.changes + t.changes, seen.rewatched + t.rewatched);
         }
         let [alone, one, more] = seen.reused;
-        println!("flat faces: of 24000 steps {alone} kept alone, {one} beside one rival, {more} beside more; {} facet changes", seen.changes);
+        println!("flat faces: of 24000 steps {alone} kept alone, {one} beside one rival, {more} beside more, {} after the watched edge pairs were tested again; {} facet changes", seen.rewatched, seen.changes);
+        assert!(seen.rewatched > 100, "the watched edge pairs were tested again in only {} steps kept", seen.rewatched);
         assert!(seen.changes >= 20, "only {} facet changes: the rocking does not test the rivals", seen.changes);
         assert!(more > 5000, "only {more} steps were kept beside more than one rival");
     }

@@ -52,7 +52,8 @@ pub fn polyhedron_contact(a: Placed, b: Placed, cache: &mut PairCache, energy: C
         let frame = pair_frame(&a, &b);
         // A facet that separates proves the pair apart; one that does not, for a pair that was
         // apart, is only a local minimum: the new contact is found as below.
-        let holds = |facet: &Facet| cache.touching || facet.overlap < 0.0;
+        let touching = cache.touching;
+        let holds = |facet: &Facet| touching || facet.overlap < 0.0;
         if let Some(facet) = cache.kept.facet(&frame) {
             if holds(&facet) {
                 return facet_contact(a, b, &frame, facet, None, cache, energy);
