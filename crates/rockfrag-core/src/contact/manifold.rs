@@ -129,6 +129,9 @@ pub struct ManifoldPoint {
     pub last_depth: f64,
     /// Its law force F(d) at the previous evaluation (N).
     pub last_force: f64,
+    /// Handed another point's history deeper than that history reached: the next response
+    /// takes its depth as loaded ([`Manifold::update`]).
+    pub adopt: bool,
 }
 
 /// The points of a touching pair's manifold with their histories (module doc); empty while the
@@ -190,6 +193,9 @@ impl Manifold {
         let mut r = ManifoldResponse::default();
         let mut moment = Vec3::ZERO;
         for p in &mut self.points[..self.count as usize] {
+            if p.adopt {
+                (p.history.max_overlap, p.last_depth, p.adopt) = (p.depth, p.depth, false);
+            }
             let n = walton_braun(k, p.depth, &mut p.history);
             if p.depth > p.last_depth {
                 r.loading_work += p.weight * 0.5 * (n.force + p.last_force) * (p.depth - p.last_depth);
@@ -213,18 +219,27 @@ impl Manifold {
     }
 
     /// The manifold of this step, `fresh` (keys, points, depths and weights), its histories
-    /// taken from the previous step's points: the same key under the same faces `choice`, else
-    /// the nearest point.
+    /// taken from the previous step's points: the same key under the same faces `choice` (or
+    /// the witness point again), else the nearest point. A point handed the nearest point's
+    /// history deeper than that history reached was not pressed there by the bodies: its depth
+    /// is new geometry (another face pair, the witness against clipped points, a point born
+    /// away from its neighbours), and loading its spring to it would book a hysteresis
+    /// ½ K_nl (1 − ε²)(d² − δ_max²) and a loading work that no body did (measured: 4077 J of
+    /// `dissipated_normal` in one 20 µs sample of a breaking run, the kinetic energy unchanged,
+    /// issue 14). It adopts its depth instead, as a newborn body's overlap is adopted
+    /// ([`Manifold::adopt`]): on its loading line, with no dissipation and no loading work.
     fn update(&mut self, fresh: &[ManifoldPoint], choice: Option<FaceChoice>) {
         let old = *self;
-        let same_faces = old.choice.is_some() && old.choice == choice;
+        let same_faces = old.choice == choice;
         for (j, f) in fresh.iter().enumerate() {
             let mut p = *f;
             let olds = old.points();
             let by_key = if same_faces { olds.get(j).filter(|o| o.key == f.key).or_else(|| olds.iter().find(|o| o.key == f.key)) } else { None };
-            let from = by_key.or_else(|| olds.iter().min_by(|x, y| (x.point - f.point).length_squared().total_cmp(&(y.point - f.point).length_squared())));
-            if let Some(o) = from {
+            if let Some(o) = by_key {
                 (p.history, p.last_depth, p.last_force) = (o.history, o.last_depth, o.last_force);
+            } else if let Some(o) = olds.iter().min_by(|x, y| (x.point - f.point).length_squared().total_cmp(&(y.point - f.point).length_squared())) {
+                (p.history, p.last_depth, p.last_force) = (o.history, o.last_depth, o.last_force);
+                p.adopt = p.depth > o.history.max_overlap;
             }
             self.points[j] = p;
         }
@@ -338,6 +353,39 @@ mod tests {
     fn evaluate(a: Placed, b: Placed, cache: &mut PairCache) -> (ContactGeometry, Manifold) {
         let g = polyhedron_contact(a, b, cache, ContactEnergy::Manifold).expect("touching");
         (g, **cache.manifold.as_ref().expect("a manifold pair"))
+    }
+
+    /// Three points at `depths` (weights 1/3) under the faces `choice`, in a line 1 cm apart.
+    fn three(depths: [f64; 3], key0: u32) -> [ManifoldPoint; 3] {
+        std::array::from_fn(|k| ManifoldPoint { key: key0 + k as u32, point: Vec3::X * (0.01 * k as f64), depth: depths[k], weight: 1.0 / 3.0, ..ManifoldPoint::default() })
+    }
+
+    #[test]
+    fn a_point_handed_a_shallower_history_adopts_its_depth_instead_of_loading_to_it() {
+        let k = NormalStiffness::new(1e6, 0.5);
+        let faces = |incident: u32| Some(FaceChoice { reference_is_a: true, reference: 0, incident });
+        let mut m = Manifold::default();
+        // Loaded by the bodies from 0 to 0.1 mm under one face pair: every point books the
+        // hysteresis ½ K (1 − ε²) d² and its loading work.
+        m.update(&three([0.0; 3], 0), faces(1));
+        m.respond(&k);
+        m.update(&three([1e-4; 3], 0), faces(1));
+        let pressed = m.respond(&k);
+        assert!((pressed.dissipated - 0.5 * 1e6 * 0.75 * 1e-8).abs() < 1e-12 && pressed.loading_work > 0.0, "{pressed:?}");
+        // The next step under another incident face, its points 1 mm deep: new geometry, not a
+        // pressing. Nothing is dissipated or loaded; each point is on its loading line at its depth.
+        m.update(&three([1e-3; 3], 10), faces(2));
+        assert!(m.points().iter().all(|p| p.adopt));
+        let handed = m.respond(&k);
+        assert_eq!((handed.dissipated, handed.loading_work), (0.0, 0.0), "{handed:?}");
+        assert!((handed.force - 1e6 * 1e-3).abs() < 1e-9 && m.points().iter().all(|p| p.history.max_overlap == 1e-3 && !p.adopt), "{handed:?}");
+        // Pressed on from there, by the same keys, it loads again.
+        m.update(&three([1.1e-3; 3], 10), faces(2));
+        let again = m.respond(&k);
+        assert!((again.dissipated - 0.5 * 1e6 * 0.75 * (1.21e-6 - 1e-6)).abs() < 1e-12 && again.loading_work > 0.0, "{again:?}");
+        // A history handed over that reached deeper is kept: the point unloads along its line.
+        m.update(&three([0.5e-3; 3], 20), faces(3));
+        assert!(m.points().iter().all(|p| !p.adopt && p.history.max_overlap == 1.1e-3));
     }
 
     #[test]
