@@ -38,7 +38,8 @@
 //! reference and incident faces; a point whose key is new (or every point when the faces
 //! change) takes over the history of the previous step's nearest point, where it was born from
 //! (a vertex entering the reference face is the meeting of the two crossings beside it, a vertex
-//! of a new incident face one of the old face's). This is the persistent contact manifold of
+//! of a new incident face one of the old face's); deeper than that history reached, it adopts
+//! its depth instead of loading its spring to it (`Manifold::update`). This is the persistent contact manifold of
 //! game physics (Box2D's feature-keyed contact ids, E. Catto 2006; Bullet's
 //! `btPersistentManifold`, which matches points by distance), here carrying a penalty spring's
 //! history instead of an impulse, on the vertex–face penalty springs of the common-plane method
