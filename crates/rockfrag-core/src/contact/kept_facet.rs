@@ -15,30 +15,38 @@
 //! facet is the walk's, and its overlap is computed by the walk's own formulas
 //! (`PairFrame::face_a_at`, `PairFrame::face_b_at`, `facet::edge_pair`) from the kept vectors,
 //! bit for bit the walk's. Kept as one margin m = min_i (o_i − o_F) and one rate
-//! K = max_i k_i + k_F, the test is K ρ + 2τ < m. It also requires ρ below [`MAX_TURN`] and τ below
-//! [`MAX_SHIFT`] R_b (the rates use these caps), ρ below the turn at which an edge-pair test
-//! among F's neighbours that is not a facet could become one (but for the watched ones, below)
-//! (a neighbour that is a facet and
-//! ceases to be one is a candidate fewer for the walk, and an edge pair F's own evaluation runs
-//! its test again, finding no facet) and below the sine of the angle of each edge pair among F
-//! and its neighbours that is a facet (so their axes turn continuously), and, for a face F,
-//! below the turn at which its support vertex could be overtaken by a neighbour vertex ([`super::shape::ContactShape::support_turn`]). When the
-//! j neighbours of least overlap (the rivals, j ≤ [`RIVALS`]) are too close for the test, the
-//! margin m_j to the next one is tested instead, with ρ also below the turns at which the
-//! rivals' support vertices could be overtaken (an edge pair has none), and the rivals are
-//! evaluated from the vectors kept for them as for the facet ([`KeptFacet::facet`]): the facet
-//! is the walk's if none has less overlap. Two faces resting flat on each other are such a
-//! cluster of near-tied facets: the face of a, the face of b and the pairs of their edges.
+//! K = max_i k_i + k_F, the test is K ρ + 2τ < m. It also requires ρ below [`MAX_TURN`] and τ
+//! below [`MAX_SHIFT`] R_b (the rates use these caps), ρ below the turn at which an edge-pair
+//! test among F's neighbours that is not a facet could become one (but for the watched ones,
+//! below; a neighbour that is a facet and ceases to be one is a candidate fewer for the walk,
+//! and an edge pair F's own evaluation runs its test again, finding no facet), and ρ below the
+//! sine of the angle of each edge pair among F and its neighbours that is a facet (so their
+//! axes turn continuously). For a face F, the other body's support vertex must still be the
+//! one the walk's climb from it stops at (its overlap, its rate and its neighbours are those
+//! of that vertex): it is watched (below). When the j neighbours of least overlap (the
+//! rivals, j ≤ [`RIVALS`]) are too close for the test, the margin m_j to the next one is
+//! tested instead, and the rivals are evaluated from the vectors kept for them
+//! ([`KeptFacet::facet`]): an edge pair by the walk's formula, a face with its support vertex
+//! kept from the survey, which gives at most the walk's overlap of that face (the walk's
+//! support is the other body's maximum along the axis; to rounding, allowed for by
+//! [`ROUNDING`]), whether or not it is still the support. The facet is the walk's if none has
+//! less overlap than the facet's plus [`ROUNDING`]. Two faces resting flat on each other are
+//! such a cluster of near-tied facets: the face of a, the face of b and the pairs of their
+//! edges; their rivals' support vertices are near-tied too, and a bound on their turn ran out
+//! within a few steps (28 walks per step on the impact benchmark).
 //!
 //! In such a cluster the edge pairs of the two faces that are not facets are near the turn at
-//! which they become one (their Gauss arcs meet near the faces' normals), and their least turn
-//! ran out within a few dozen steps, each a walk that found the same facet (on the impact
-//! benchmark 127 walks per step, 4 of them to another facet). So the [`WATCHED`] of least turn
-//! are watched instead: kept by their edges' indices with a pose (first the survey's) and the
-//! least turn of their tests at it; when b has turned by that much from it, their tests are
-//! run again at the new pose from the shapes' edges (the walk's own test), and if none is a
-//! facet the new pose and turn are kept, else the walk runs. Two reads of edge records per
-//! watched pair, against the walk's rounds of face and edge evaluations and a new survey.
+//! which they become one (their Gauss arcs meet near the faces' normals), and the support
+//! vertex of a face facet is near-tied with the other vertices of the face resting on it: their
+//! least turn ran out within a few dozen steps, each a walk that found the same facet (on the
+//! impact benchmark 127 walks per step, 4 of them to another facet). So they are watched
+//! instead: the [`WATCHED`] edge pairs of least turn by their edges' indices, and the support
+//! vertex, with a pose (first the survey's) and the least turn at it of their tests and of the
+//! support's neighbourhood ([`super::shape::ContactShape::support_turn`]); when b has turned by
+//! that much from it, the tests and the climb are run again at the new pose from the shapes
+//! (the walk's own test and comparisons), and if no watched pair is a facet and the climb
+//! stays the new pose and turn are kept, else the walk runs. A few reads of edge records and
+//! vertices, against the walk's rounds of face and edge evaluations and a new survey.
 //!
 //! This certificate is this project's own (kept-face margins as in `kept_scans::AlignedFace`,
 //! applied to the separating-axis facets of Gregorius's walk).
@@ -74,9 +82,6 @@ pub struct KeptFacet {
     margins: [f64; RIVALS + 1],
     /// The nearest neighbours (the rivals), kept as the facet is.
     rivals: [Kept; RIVALS],
-    /// `rival_turns[j]`: the largest ‖ΔR‖ for which the kept support vertices of rivals 0 to j
-    /// are certified.
-    rival_turns: [f64; RIVALS],
     /// K: the largest neighbour rate plus the facet's (m).
     rate: f64,
     /// Largest ‖ΔR‖ certified.
@@ -95,7 +100,7 @@ pub struct KeptFacet {
 impl Default for KeptFacet {
     /// Nothing kept: never reused.
     fn default() -> Self {
-        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margins: [-1.0; RIVALS + 1], rivals: [Kept::Nothing; RIVALS], rival_turns: [0.0; RIVALS], rate: 0.0, turn: 0.0, shift: 0.0, watched: [None; WATCHED], watch_rotation: Mat3::IDENTITY, watch_turn: 0.0 }
+        KeptFacet { kept: Kept::Nothing, rotation: Mat3::IDENTITY, translation: Vec3::ZERO, margins: [-1.0; RIVALS + 1], rivals: [Kept::Nothing; RIVALS], rate: 0.0, turn: 0.0, shift: 0.0, watched: [None; WATCHED], watch_rotation: Mat3::IDENTITY, watch_turn: 0.0 }
     }
 }
 
@@ -121,17 +126,12 @@ impl KeptFacet {
             }
         };
         let rivals: [Kept; RIVALS] = std::array::from_fn(|j| Kept::of(frame, survey.nearest[j].1, survey.nearest[j].2));
-        let mut least_turn = f64::INFINITY;
         KeptFacet {
             kept,
             rotation,
             translation,
             margins: survey.nearest.map(|(overlap, ..)| (overlap - facet.overlap).min(f64::MAX)),
             rivals,
-            rival_turns: rivals.map(|rival| {
-                least_turn = least_turn.min(rival.support_turn(frame));
-                least_turn
-            }),
             rate: survey.rate + rate,
             turn: survey.turn.min(turn).min(MAX_TURN),
             shift: MAX_SHIFT * radius_b,
@@ -145,14 +145,16 @@ impl KeptFacet {
     /// support, computed by the walk's formulas), `None` otherwise. When the margin to the
     /// nearest neighbours no longer certifies them, but the margin to the next one still
     /// certifies the others, those rivals are evaluated from their kept vectors: the facet is
-    /// the walk's if none has less overlap (the walk moves only to a neighbour of less overlap;
-    /// an edge-pair rival that is no longer a facet is not one of its candidates), and if the
-    /// watched edge pairs are still no facets (module doc; their pose and turn are kept anew
-    /// when their tests are run again).
+    /// the walk's if none has less overlap than its own plus [`ROUNDING`] (the walk moves only
+    /// to a neighbour of less overlap; a face rival's kept support gives at most the walk's
+    /// overlap of it, module doc; an edge-pair rival that is no longer a facet is not one of its
+    /// candidates), and if the watched edge pairs are still no facets and a face's support is
+    /// still the walk's (module doc; their pose and turn are kept anew when they are tested
+    /// again).
     pub fn facet(&mut self, frame: &PairFrame) -> Option<Facet> {
         let rivals = self.certified(frame)?;
         let facet = self.kept.at(frame)?;
-        let overtaken = self.rivals[..rivals].iter().any(|rival| rival.at(frame).is_some_and(|r| r.overlap < facet.overlap));
+        let overtaken = self.rivals[..rivals].iter().any(|rival| rival.at(frame).is_some_and(|r| r.overlap < facet.overlap + ROUNDING));
         (!overtaken && self.watch(frame)).then_some(facet)
     }
 
@@ -189,7 +191,7 @@ impl KeptFacet {
             return None;
         }
         let change = self.rate * turned + 2.0 * shift + ROUNDING;
-        (0..=RIVALS).find(|&j| change < self.margins[j] && (j == 0 || turned < self.rival_turns[j - 1]))
+        (0..=RIVALS).find(|&j| change < self.margins[j])
     }
 
     /// The kept facet's [`PairFrame::witness_mid`] from the kept points.
@@ -289,24 +291,22 @@ mod tests {
         rewatched: usize,
     }
 
-    /// `kept` with the facet itself put first among its rivals (its overlap is never less than
-    /// its own), the rivals and margins moved one place on (the last dropped): a valid
+    /// `kept` with a rival that is no facet (`Kept::Nothing`, never a candidate) put first
+    /// among its rivals, the rivals and margins moved one place on (the last dropped): a valid
     /// certificate in which every rival that can overtake the facet comes after the first.
     fn inert_first_rival(kept: &KeptFacet) -> KeptFacet {
-        let mut rivals = [kept.kept; RIVALS];
+        let mut rivals = [Kept::Nothing; RIVALS];
         rivals[1..].copy_from_slice(&kept.rivals[..RIVALS - 1]);
         let mut margins = [0.0; RIVALS + 1];
         margins[1..].copy_from_slice(&kept.margins[..RIVALS]);
-        let mut rival_turns = [f64::INFINITY; RIVALS];
-        rival_turns[1..].copy_from_slice(&kept.rival_turns[..RIVALS - 1]);
-        KeptFacet { rivals, margins, rival_turns, ..*kept }
+        KeptFacet { rivals, margins, ..*kept }
     }
 
     /// Whether `kept`, at the pose of `frame`, is certified beside rivals of which one overtakes
     /// it, and that rival's place.
     fn overtaking_rival(kept: &KeptFacet, frame: &PairFrame) -> Option<usize> {
         let (rivals, facet) = (kept.certified(frame)?, kept.kept.at(frame)?);
-        kept.rivals[..rivals].iter().position(|rival| rival.at(frame).is_some_and(|r| r.overlap < facet.overlap))
+        kept.rivals[..rivals].iter().position(|rival| rival.at(frame).is_some_and(|r| r.overlap < facet.overlap + ROUNDING))
     }
 
     /// b at `pose(step)` relative to a (rotation, translation), for `steps` steps from a walk
