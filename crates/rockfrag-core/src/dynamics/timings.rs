@@ -7,9 +7,10 @@ pub struct StepTimings {
     pub steps: u64,
     /// Broad phase (candidate pair rebuilds and their trigger check).
     pub broad_phase: f64,
-    /// Narrow phase (contact geometry of candidate pairs).
+    /// Narrow phase: the contact geometry of candidate pairs and, in the same pass, the contact
+    /// laws of the body pairs (`world_forces`).
     pub narrow_phase: f64,
-    /// Contact laws and force accumulation.
+    /// The wall contacts' laws and the force accumulation.
     pub laws: f64,
     /// Integration (kicks, drift, rotation, sleeping).
     pub integration: f64,
