@@ -26,7 +26,7 @@ impl StageRun<'_> {
 /// Both materials made elastic (ε = 1) at the rock stiffness scale `f` (the wall's in the same
 /// proportion to its own). The switch from ε < 1 keeps each contact's δ_max, so a contact at
 /// rest on a Walton–Braun unloading line, F = K_nu (δ − δ_0), jumps to the loading line
-/// F = K_nl δ (3.6 times the force at δ = 0.9 δ_max for ε = 0.38): made at rest, it pushes the
+/// F = K_nl δ (2.9 times the force at δ = 0.9 δ_max for ε = 0.38): made at rest, it pushes the
 /// pile apart (measured: 331 rocks at rest, vmax 0.011 m/s, were at 0.98 m/s 500 steps later),
 /// so the settle makes it (`settle`) and the ramp starts from an elastic rest.
 pub(super) fn set_elastic(world: &mut World, spec: &BedSpec, f: f64) -> Result<(), String> {
